@@ -1,0 +1,85 @@
+"""The robot interface: what the control loop reads from and writes to an arm.
+
+The loop never knows whether MuJoCo or hardware is behind it. A backend is
+driven once per control period ``dt`` (s): the loop reads a :class:`RobotState`,
+writes one :class:`JointCommand` (and, when it changes, a
+:class:`GripperCommand`), then calls :meth:`RobotBackend.step` (simulated time:
+advance physics by ``dt``) or lets the backend pace to the wall clock.
+
+Units: joint positions rad, velocities rad/s, torques Nm, gripper width m (the
+distance between the fingers, 0-0.08 m), gripper force N, time s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+#: Franka "ready" pose (rad).
+READY_Q: np.ndarray = np.array([0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4])
+
+#: Joint names of the arm, base to flange, as in ``panda.urdf``.
+ARM_JOINTS: tuple[str, ...] = tuple(f"panda_joint{i}" for i in range(1, 8))
+
+#: Gripper opening range (m, distance between the fingers).
+GRIPPER_MAX_WIDTH: float = 0.08
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """Measured state at time ``t`` (s): ``q`` (rad), ``dq`` (rad/s), gripper width (m)."""
+
+    t: float
+    q: np.ndarray
+    dq: np.ndarray
+    gripper_width: float
+    tau: np.ndarray = field(default_factory=lambda: np.zeros(7))
+
+
+@dataclass(frozen=True)
+class JointCommand:
+    """Joint-space set-point for one control period.
+
+    ``q`` (rad) and ``dq`` (rad/s) are tracked by the backend's joint servo;
+    ``tau_ff`` (Nm) is an optional feed-forward torque added on top.
+    """
+
+    q: np.ndarray
+    dq: np.ndarray
+    tau_ff: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class GripperCommand:
+    """Drive the fingers towards ``width`` (m) with at most ``force`` (N) of squeeze."""
+
+    width: float
+    force: float = 70.0
+
+
+@runtime_checkable
+class RobotBackend(Protocol):
+    """What a robot (simulated or real) offers the control loop."""
+
+    @property
+    def dt(self) -> float:
+        """Control period (s); 0.001 for the Panda."""
+        ...
+
+    def read_state(self) -> RobotState:
+        """The latest measured state."""
+        ...
+
+    def write_command(self, cmd: JointCommand) -> None:
+        """Set the joint command applied until the next one."""
+        ...
+
+    def command_gripper(self, cmd: GripperCommand) -> None:
+        """Start moving the gripper; it keeps the command until the next one."""
+        ...
+
+    def step(self) -> None:
+        """Advance by one control period (simulated time) or wait for it (hardware)."""
+        ...

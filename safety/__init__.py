@@ -1,0 +1,1 @@
+"""Safety: Panda limits, in-loop monitors, fault codes and the safe stop."""
