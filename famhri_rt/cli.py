@@ -14,7 +14,9 @@ from collections.abc import Sequence
 
 #: Subcommand modules, in the order ``famhri --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
+    "famhri_rt.commands.demo",
     "famhri_rt.commands.lint",
+    "famhri_rt.commands.gaze",
 )
 
 
