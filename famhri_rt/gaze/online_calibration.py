@@ -1,0 +1,146 @@
+"""MPS online calibration (``online_calibration*.jsonl``): one device calibration per line.
+
+Each line is a JSON object with ``tracking_timestamp_us`` (device time, us) and
+``CameraCalibrations``: a list of cameras, each with ``Label`` (``camera-rgb``,
+``camera-slam-left``, ...), ``Projection`` (``Name`` ``FisheyeRadTanThinPrism``
+with 15 ``Params`` = FISHEYE624) and ``T_Device_Camera`` (``Translation`` in m and
+``UnitQuaternion`` ``[w, [x, y, z]]``), the calibrated extrinsics.
+
+The resolution trap: newer files (``online_calibration_v1_1_0.jsonl``) carry
+``ImageSizes`` (one ``[w, h]`` per camera, same order), and their RGB camera is
+1408x1408 (f about 609 px). Older files have no ``ImageSizes``, and their RGB
+camera is the full sensor, 2880x2880 (f about 1220 px). Using a 2880 calibration on
+1408 images puts every pixel about 2x off. This reader records the true size of
+each camera (``ImageSizes``, else the Aria sizes by label: RGB 2880x2880,
+SLAM/ET 640x480); :func:`rgb_camera` then returns the RGB camera at the size the
+caller's images have (1408 by default), cropping 32 px and halving when needed.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .camera import ARIA_RGB_BINNED, ARIA_RGB_FULL, CameraCalibration, aria_rgb_to_binned
+from .errors import CalibrationError, GazeFormatError
+from .se3 import make_pose, quat_to_rot
+
+RGB_LABEL = "camera-rgb"
+_FISHEYE624_NAMES = {"FisheyeRadTanThinPrism", "Fisheye624", "FISHEYE624"}
+#: Image sizes by label when a record does not say (Aria Gen1 sensor sizes).
+DEFAULT_SIZES: dict[str, tuple[int, int]] = {RGB_LABEL: ARIA_RGB_FULL}
+DEFAULT_SIZE = (640, 480)
+#: Largest off-axis angle of a valid ray, by label (the official tools' values).
+MAX_ANGLE_RAD: dict[str, float] = {RGB_LABEL: 1.0, "camera-slam-left": 1.4, "camera-slam-right": 1.4}
+DEFAULT_MAX_ANGLE_RAD = 0.75
+
+
+@dataclass(frozen=True)
+class CalibrationRecord:
+    """One online calibration: its time (us), the 1-based line it came from, cameras by label."""
+
+    t_us: int
+    line: int
+    cameras: dict[str, CameraCalibration]
+
+
+def read_online_calibration(path: str | Path) -> list[CalibrationRecord]:
+    """Read an MPS online-calibration JSONL file; records sorted by time."""
+    p = str(path)
+    try:
+        text = Path(p).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise GazeFormatError(p, None, f"cannot read online calibration: {exc.strerror or exc}") from None
+    records: list[CalibrationRecord] = []
+    for n, line in enumerate(text.splitlines(), start=1):
+        if not line.strip():
+            continue
+        try:
+            obj = json.loads(line)
+        except json.JSONDecodeError as exc:
+            raise GazeFormatError(p, n, f"not valid JSON ({exc.msg} at column {exc.colno})") from None
+        records.append(_record(p, n, obj))
+    if not records:
+        raise GazeFormatError(p, None, "no online calibration records")
+    records.sort(key=lambda r: r.t_us)
+    return records
+
+
+def _record(path: str, line: int, obj: object) -> CalibrationRecord:
+    if not isinstance(obj, dict):
+        raise GazeFormatError(path, line, "expected a JSON object per line")
+    t = obj.get("tracking_timestamp_us")
+    if not isinstance(t, (int, float)) or isinstance(t, bool) or not math.isfinite(t):
+        raise GazeFormatError(path, line, "missing or non-numeric 'tracking_timestamp_us'")
+    cams = obj.get("CameraCalibrations")
+    if not isinstance(cams, list):
+        raise GazeFormatError(path, line, "missing 'CameraCalibrations' list")
+    sizes = obj.get("ImageSizes")
+    if sizes is not None and (not isinstance(sizes, list) or len(sizes) != len(cams)):
+        raise GazeFormatError(path, line, "'ImageSizes' must list one [w, h] per camera")
+    cameras: dict[str, CameraCalibration] = {}
+    for i, cam in enumerate(cams):
+        size = None if sizes is None else sizes[i]
+        calib = _camera(path, line, i, cam, size)
+        if calib is not None:
+            cameras[calib.label] = calib
+    return CalibrationRecord(t_us=int(t), line=line, cameras=cameras)
+
+
+def _camera(path: str, line: int, i: int, cam: object, size: object) -> CameraCalibration | None:
+    where = f"camera {i}"
+    try:
+        label = str(cam["Label"])  # type: ignore[index]
+        where = f"camera {label!r}"
+        proj = cam["Projection"]  # type: ignore[index]
+        name, params = str(proj["Name"]), np.asarray(proj["Params"], dtype=float)
+        ext = cam["T_Device_Camera"]  # type: ignore[index]
+        trans = np.asarray(ext["Translation"], dtype=float)
+        w, xyz = ext["UnitQuaternion"]
+        quat = np.array([*np.asarray(xyz, dtype=float), float(w)])
+        if size is None:
+            width, height = DEFAULT_SIZES.get(label, DEFAULT_SIZE)
+        else:
+            width, height = (int(v) for v in size)  # type: ignore[union-attr]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise GazeFormatError(path, line, f"{where}: malformed calibration ({type(exc).__name__}: {exc})") from None
+    if name not in _FISHEYE624_NAMES:
+        return None  # a model this runtime does not project with; the camera is skipped
+    if params.shape != (15,) or trans.shape != (3,) or quat.shape != (4,) or not np.all(np.isfinite(params)):
+        raise GazeFormatError(path, line, f"{where}: expected 15 projection params, a 3-vector and a quaternion")
+    T = make_pose(quat_to_rot(quat), trans)
+    return CameraCalibration(label=label, model="fisheye624", params=params, width=width, height=height,
+                             T_device_camera=T, max_angle_rad=MAX_ANGLE_RAD.get(label, DEFAULT_MAX_ANGLE_RAD),
+                             serial=str(cam.get("SerialNumber", "")))  # type: ignore[union-attr]
+
+
+def record_times(records: list[CalibrationRecord]) -> NDArray[np.int64]:
+    """The records' times (us), sorted."""
+    return np.array([r.t_us for r in records], dtype=np.int64)
+
+
+def closest_record(records: list[CalibrationRecord], t_us: ArrayLike) -> NDArray[np.intp]:
+    """Index of the record closest in time to each query (ties go to the earlier record)."""
+    times = record_times(records)
+    t = np.atleast_1d(np.asarray(t_us, dtype=np.int64))
+    hi = np.clip(np.searchsorted(times, t, side="left"), 0, len(times) - 1)
+    lo = np.maximum(hi - 1, 0)
+    return np.where(np.abs(t - times[lo]) <= np.abs(times[hi] - t), lo, hi)
+
+
+def rgb_camera(record: CalibrationRecord, image_size: tuple[int, int] = ARIA_RGB_BINNED,
+               label: str = RGB_LABEL) -> CameraCalibration:
+    """The record's RGB camera for images of ``image_size`` (1408 or 2880 square)."""
+    cam = record.cameras.get(label)
+    if cam is None:
+        raise CalibrationError(f"calibration record at {record.t_us} us (line {record.line}) has no {label!r}")
+    if tuple(image_size) == cam.size:
+        return cam
+    if tuple(image_size) == ARIA_RGB_BINNED:
+        return aria_rgb_to_binned(cam)
+    raise CalibrationError(f"{label!r} is calibrated at {cam.size}; cannot serve images of {tuple(image_size)}")
