@@ -1,7 +1,8 @@
 """Find the one JSON payload in what an LLM wrote.
 
 Accepted: a bare JSON document; JSON inside one Markdown code fence; JSON
-inside prose. Exactly one payload must be present: a JSON object, or an array
+inside prose (looked for when no fence holds JSON). Exactly one payload must
+be present, counting every document inside a fence: a JSON object, or an array
 of objects or arrays (so that "step [1]" in prose does not count). A document
 that starts with ``{`` or ``[`` is taken as JSON, so its syntax error is
 reported where it is instead of hunting for another payload.
@@ -82,21 +83,20 @@ def extract(text: str) -> Payload | Diagnostic:
             line, column = line_column(text, more[0].start)
             return diag("FAM003", "found more than one JSON payload; expected exactly one plan").at(line, column)
         return Payload(value, lead)
-    fences = list(_FENCE.finditer(text))
     payloads: list[Payload] = []
-    if fences:
-        for m in fences:
-            body = m.group(2)
-            inner = len(body) - len(body.lstrip())
-            if not body.strip() or body.lstrip()[0] not in "{[":
-                continue
-            try:
-                value, _ = _DECODER.raw_decode(text, m.start(2) + inner)
-            except json.JSONDecodeError as exc:
-                return _syntax_error(text, exc, 0)
-            if _plan_like(value):
-                payloads.append(Payload(value, m.start(2) + inner))
-    else:
+    for m in _FENCE.finditer(text):
+        body = m.group(2)
+        inner = len(body) - len(body.lstrip())
+        if not body.strip() or body.lstrip()[0] not in "{[":
+            continue
+        try:
+            value, end = _DECODER.raw_decode(text, m.start(2) + inner)
+        except json.JSONDecodeError as exc:
+            return _syntax_error(text, exc, 0)
+        if _plan_like(value):
+            payloads.append(Payload(value, m.start(2) + inner))
+        payloads.extend(_scan_prose(text, end, m.end(2)))  # a second document in the same fence
+    if not payloads:  # no fence holds JSON: look in the prose
         payloads = _scan_prose(text, 0, len(text))
     if not payloads:
         return diag("FAM002", "no JSON payload found in the text", hint='write the plan as JSON: {"steps": [...]}').at(1, 1)

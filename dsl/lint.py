@@ -63,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
         if args.plan == "-":
             text = sys.stdin.read()
         else:
-            with open(args.plan, encoding="utf-8") as f:
+            with open(args.plan, encoding="utf-8-sig") as f:  # a byte-order mark is not part of the plan
                 text = f.read()
     except (OSError, UnicodeDecodeError) as exc:
         print(f"famhri-lint: error: cannot read plan {name}: {exc}", file=sys.stderr)
@@ -94,7 +94,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     p = _Parser(prog="famhri-lint", description="Statically verify a famhri-rt plan (JSON) against a scene.")
     add_arguments(p)
     try:
-        return run(p.parse_args(argv))
+        args = p.parse_args(argv)
+    except SystemExit as exc:  # --help (0) or a usage error (2): an exit status, not an exception
+        return exc.code if isinstance(exc.code, int) else EXIT_USAGE
+    try:
+        return run(args)
     except KeyboardInterrupt:  # pragma: no cover
         return EXIT_USAGE
 

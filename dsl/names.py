@@ -9,6 +9,7 @@ only place where that convention is converted.
 from __future__ import annotations
 
 import difflib
+import functools
 import re
 
 _KEY = re.compile(r"[^a-z0-9]")
@@ -34,8 +35,9 @@ ALIASES: dict[str, str] = {
 PAPER_AXES: dict[str, str] = {"x": "up", "y": "right", "z": "forward"}
 
 
+@functools.lru_cache(maxsize=4096)
 def fold(name: str) -> str:
-    """Lower case with everything but letters and digits removed."""
+    """Lower case with everything but letters and digits removed (memoised: the same few keys recur)."""
     return _KEY.sub("", name.lower())
 
 

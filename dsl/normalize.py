@@ -126,16 +126,23 @@ class _Reader:
                 self.diagnostics.append(diag("FAM009", f"{written} takes no arguments; {_short(args)} ignored", pointer=pointer))
             return out
         if action == "swap":
-            pair = args
-            if isinstance(pair, dict):
-                pair = [pair.get("a"), pair.get("b")]
-            if not isinstance(pair, list) or len(pair) != 2:
-                if isinstance(pair, list) and len(pair) == 1 and isinstance(pair[0], list) and len(pair[0]) == 2:
-                    pair = pair[0]
-                    pointer = join(pointer, 0)
-                else:
-                    self.error("FAM007" if pair in (None, []) else "FAM008", f"{written} needs two targets, got {_short(args)}", pointer, _TARGET_HINT)
+            if isinstance(args, dict):  # {"Swap": {"a": ..., "b": ...}}
+                keys = {fold(k): k for k in args}
+                missing = [n for n in ("a", "b") if n not in keys]
+                if missing:
+                    self.error("FAM007", f"{written} needs {' and '.join(missing)}", pointer, _TARGET_HINT)
                     return None
+                out["a"] = self.target(action, "a", args[keys["a"]], join(pointer, keys["a"]), False)
+                out["b"] = self.target(action, "b", args[keys["b"]], join(pointer, keys["b"]), False)
+                return out if out["a"] is not None and out["b"] is not None else None
+            pair = args
+            one_pixel = lambda p: isinstance(p, list) and len(p) == 2 and all(_is_number(x) for x in p)  # noqa: E731
+            if isinstance(pair, list) and len(pair) == 1 and isinstance(pair[0], list) and len(pair[0]) == 2 and not one_pixel(pair[0]):
+                pair = pair[0]  # [[t1, t2]]
+                pointer = join(pointer, 0)
+            if not isinstance(pair, list) or len(pair) != 2 or one_pixel(pair):
+                self.error("FAM007" if pair in (None, [], "") else "FAM008", f"{written} needs two targets, got {_short(args)}", pointer, _TARGET_HINT)
+                return None
             out["a"] = self.target(action, "a", pair[0], join(pointer, 0), False)
             out["b"] = self.target(action, "b", pair[1], join(pointer, 1), False)
             return out if out["a"] is not None and out["b"] is not None else None

@@ -58,27 +58,51 @@ def _root_steps(value: Any) -> tuple[list[Any], str, list[Diagnostic]] | Diagnos
 
 
 def _validation_diagnostics(exc: ValidationError, action: str, step: int, src: StepSource) -> list[Diagnostic]:
-    """Pydantic errors -> diagnostics, one per field, pointing where the field was written."""
-    out: list[Diagnostic] = []
-    seen: set[str] = set()
+    """Pydantic errors -> diagnostics, one per field, pointing where the field was written.
+
+    Of the errors of one field the most specific wins: a range error (FAM305-FAM307,
+    e.g. a NaN inside one branch of the target union) over a plain type error.
+    """
+    by_field: dict[str, list[Any]] = {}
     for err in exc.errors():
-        loc = [x for x in err["loc"]]
-        name = str(loc[0]) if loc else None
-        if name in seen:
-            continue
-        pointer = src.of(name)
+        by_field.setdefault(str(err["loc"][0]) if err["loc"] else "", []).append(err)
+    out: list[Diagnostic] = []
+    for name, errs in by_field.items():
+        err = next((e for e in errs if e["type"] in _CUSTOM_CODES or _too_large(e.get("input"))), errs[0])
+        loc = list(err["loc"])
+        pointer = src.of(name or None)
         if name in src.verbatim and name not in _TARGET_FIELDS:
             pointer = join(pointer, *loc[1:])
         code = _CUSTOM_CODES.get(err["type"], "FAM007" if err["type"] == "missing" else "FAM008")
-        if code == "FAM007":
+        if _too_large(err.get("input")):
+            code, msg, hint = "FAM307", f"{action}: {_short_number(err['input'])} is too large to be a finite number", None
+        elif code == "FAM007":
             msg, hint = f"{action} needs {name}", None
-        elif name in _TARGET_FIELDS and code == "FAM008":
+        elif name in _TARGET_FIELDS and code == "FAM307":  # loc: (field, union branch, "pixel" | "table", index)
+            kind = f" {loc[2]}" if len(loc) > 3 else ""
+            msg, hint = f"{action}: {name}{kind} has a number that is not finite", None
+        elif name in _TARGET_FIELDS:
             msg, hint = f"{action}: {name} is not a valid target", 'an object id ("cup_1"), {"pixel": [u, v]} or {"table": [x, y]}'
         else:
             msg, hint = f"{action}: {err['msg']}", None
-        seen.add(name or "")
         out.append(diag(code, msg, pointer=pointer, step=step, hint=hint))
     return out
+
+
+def _too_large(x: Any) -> bool:
+    """An integer beyond the float range (JSON allows any number of digits)."""
+    if not isinstance(x, int) or isinstance(x, bool):
+        return False
+    try:
+        float(x)
+    except OverflowError:
+        return True
+    return False
+
+
+def _short_number(x: int) -> str:
+    digits = str(abs(x))
+    return ("-" if x < 0 else "") + f"{digits[0]}.{digits[1:3]}e+{len(digits) - 1}"
 
 
 def parse_value(value: Any, locator: Locator | None = None) -> ParseResult:
@@ -120,7 +144,9 @@ def parse(text: str) -> ParseResult:
     if isinstance(found, Diagnostic):
         return ParseResult(None, [], [found], Locator(text, 0))
     assert isinstance(found, Payload)
-    return parse_value(found.value, Locator(text, found.start))
+    result = parse_value(found.value, Locator(text, found.start))
+    result.diagnostics = locate(result.diagnostics, result.locator)  # line and column in ``text``
+    return result
 
 
 def locate(diagnostics: list[Diagnostic], locator: Locator | None) -> list[Diagnostic]:

@@ -19,6 +19,9 @@ from .targets import Target
 #: Largest accepted ``move`` offset magnitude (m): more than any Panda can travel.
 MAX_OFFSET_M = 2.0
 
+#: A number as JSON writes it (int or float); ``true`` and ``"90"`` are not numbers.
+Number = Annotated[float, Field(strict=True)]
+
 
 class _Step(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
@@ -82,9 +85,9 @@ class Offset(BaseModel):
     """A Cartesian displacement (m): ``up`` = +z, ``forward`` = +x, ``right`` = -y of the base."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
-    up: float = 0.0
-    right: float = 0.0
-    forward: float = 0.0
+    up: Number = 0.0
+    right: Number = 0.0
+    forward: Number = 0.0
 
     @field_validator("up", "right", "forward", mode="after")
     @classmethod
@@ -93,7 +96,7 @@ class Offset(BaseModel):
 
     @model_validator(mode="after")
     def _not_absurd(self) -> Offset:
-        norm = math.sqrt(self.up**2 + self.right**2 + self.forward**2)
+        norm = math.hypot(self.up, self.right, self.forward)  # no overflow for huge components
         if norm > MAX_OFFSET_M:
             raise PydanticCustomError(
                 "fam306", "offset of {norm} m is beyond any reach (at most {limit} m)", {"norm": f"{norm:.3g}", "limit": MAX_OFFSET_M}
@@ -116,7 +119,7 @@ class Rotate(_Step):
     """Turn about the vertical approach axis by ``degrees`` (relative, + = CCW from above)."""
 
     action: Literal["rotate"] = "rotate"
-    degrees: float
+    degrees: Number
 
     @field_validator("degrees", mode="after")
     @classmethod

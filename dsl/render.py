@@ -12,10 +12,12 @@ SARIF_SCHEMA = "https://json.schemastore.org/sarif-2.1.0.json"
 
 
 def text_line(d: Diagnostic, filename: str) -> str:
-    """``plan.json:14:9: FAM101 error [/steps/3/target]: message (hint: ...)``."""
-    where = f"{filename}:{d.line or 1}:{d.column or 1}"
-    hint = f" (hint: {d.hint})" if d.hint else ""
-    return f"{where}: {d.code} {d.severity.value} [{d.pointer or '/'}]: {d.message}{hint}"
+    """``plan.json:14:9: FAM101 error [/steps/3/target]: message``.
+
+    Exactly that shape, one line per finding, with the pointer as it is (``[]`` for
+    the whole document); the hint is in the ``json`` and SARIF renderings.
+    """
+    return f"{filename}:{d.line or 1}:{d.column or 1}: {d.code} {d.severity.value} [{d.pointer}]: {d.message}"
 
 
 def to_text(diagnostics: Iterable[Diagnostic], filename: str) -> str:

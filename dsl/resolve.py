@@ -9,6 +9,7 @@ the target stays ``unknown``.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from typing import Literal
 
@@ -35,6 +36,29 @@ class Unresolved:
     hint: str | None = None
 
 
+#: Target fields of each action and whether they must name an object (pick, pour, swap) or may be a table position.
+TARGET_FIELDS: dict[str, tuple[tuple[str, bool], ...]] = {
+    "pick": (("target", True),),
+    "pour": (("target", True),),
+    "swap": (("a", True), ("b", True)),
+    "put": (("target", False),),
+    "move_to": (("target", False),),
+}
+
+
+def resolve_step(step: object, scene: Scene | None) -> tuple[dict[str, Resolved], dict[str, Unresolved]]:
+    """Resolve every target field of ``step``: what resolved, and what did not (by field)."""
+    ok: dict[str, Resolved] = {}
+    bad: dict[str, Unresolved] = {}
+    for name, need_object in TARGET_FIELDS.get(getattr(step, "action", ""), ()):
+        r = resolve(getattr(step, name), scene, need_object)
+        if isinstance(r, Resolved):
+            ok[name] = r
+        else:
+            bad[name] = r
+    return ok, bad
+
+
 def _id_list(scene: Scene) -> str:
     return ", ".join(scene.ids) if scene.objects else "no objects"
 
@@ -45,7 +69,7 @@ def resolve(target: Target, scene: Scene | None, need_object: bool) -> Resolved 
         if scene is None:
             return Resolved("object", object_id=target)
         if scene.object(target) is None:
-            return Unresolved("FAM101", f"unknown object {target!r}; the scene has {_id_list(scene)}", _closest_hint(target, scene))
+            return Unresolved("FAM101", f"unknown object {json.dumps(target)}; the scene has {_id_list(scene)}", _closest_hint(target, scene))
         return Resolved("object", object_id=target)
     if isinstance(target, TableTarget):
         if need_object:

@@ -16,12 +16,13 @@ object's bottom hangs ``size_z / 2`` below the TCP; the fingertips reach
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Literal
 
 from .primitives import CloseGripper, Move, MoveTo, OpenGripper, Pick, Pour, Put, Rotate, Swap
 from .resolve import Resolved
 from .scene import Scene, SceneObject
+from .targets import Target, describe
 
 Vec3 = tuple[float, float, float]
 
@@ -63,6 +64,21 @@ class PlanState:
         return self.holding is not None and not self.placed
 
 
+def replace(s: PlanState | ObjectPose, **changes: object):  # type: ignore[no-untyped-def]
+    """``dataclasses.replace`` for these plain frozen records, without its per-call field introspection.
+
+    The verifier updates the state about 30 times per 20-step plan; this keeps that cheap.
+    """
+    new = object.__new__(type(s))
+    d = new.__dict__
+    d.update(s.__dict__)
+    for k, v in changes.items():
+        if k not in d:
+            raise TypeError(f"{type(s).__name__} has no field {k!r}")
+        d[k] = v
+    return new
+
+
 def initial_state(scene: Scene | None) -> PlanState:
     """State before the first step: the scene's gripper (else unknown), TCP and objects."""
     if scene is None:
@@ -99,8 +115,21 @@ def top_of(state: PlanState, scene: Scene, object_id: str) -> float:
 
 
 def tallest_top(state: PlanState, scene: Scene, exclude: str | None = None) -> float:
-    """Highest current object top (m), ignoring ``exclude`` (the held object)."""
-    return max((top_of(state, scene, i) for i in state.objects if i != exclude), default=scene.table_height)
+    """Highest current object top (m), ignoring ``exclude`` (the held object); the table height without objects.
+
+    Same as ``max(top_of(state, scene, i) for i in state.objects if i != exclude)``, written out:
+    the verifier asks this at every travel.
+    """
+    best: float | None = None
+    find = scene.object
+    for i, pose in state.objects.items():
+        if i == exclude:
+            continue
+        o = find(i)
+        top = pose.center[2] + (o.size[2] / 2.0 if o is not None else 0.0)
+        if best is None or top > best:
+            best = top
+    return scene.table_height if best is None else best
 
 
 def clearance_tcp_z(state: PlanState, scene: Scene, geo: Geometry, holding: str | None) -> float:
@@ -113,6 +142,20 @@ def lowest_point(tcp_z: float, scene: Scene, geo: Geometry, holding: str | None)
     """Lowest point (m) of fingers and held object with the TCP at ``tcp_z``."""
     drop = max(geo.finger_below_tcp, half_height(scene, holding) if holding else 0.0)
     return tcp_z - drop
+
+
+def unseen_object(target: Target) -> str:
+    """Name of the object a target points at when there is no scene to look it up in (a pixel)."""
+    return f"the object at {describe(target)}"
+
+
+def held_name(target: Target, r: Resolved | None) -> str | None:
+    """What a pick of ``target`` grasps: the resolved object id; without a scene, a pixel's :func:`unseen_object`."""
+    if r is None:
+        return None
+    if r.kind == "object":
+        return r.object_id
+    return unseen_object(target) if r.kind == "unknown" else None
 
 
 def target_xy(state: PlanState, r: Resolved | None) -> tuple[float, float] | None:
@@ -166,8 +209,7 @@ def apply(step: object, i: int, s: PlanState, targets: dict[str, Resolved], scen
             return s2
         return replace(s, gripper="closed", picked=None, picked_at=None)
     if isinstance(step, Pick):
-        r = targets.get("target")
-        oid = r.object_id if r is not None and r.kind == "object" else None
+        oid = held_name(step.target, targets.get("target"))
         tcp = s.objects[oid].center if absolute and oid in s.objects else None
         return replace(s, picked=oid, picked_at=i, pick_without_put=i, tcp=tcp)
     if isinstance(step, Put):
@@ -203,11 +245,11 @@ def apply(step: object, i: int, s: PlanState, targets: dict[str, Resolved], scen
         tcp = hover(target_xy(s, targets.get("target")), s.holding, s)
         return replace(s, placed=False, picked=None, tcp=tcp, objects=_carry(s, s.objects, tcp))
     if isinstance(step, Move):
-        if s.tcp is None:
-            return replace(s, placed=False, picked=None)
         d = step.offset.base_vector()
-        tcp = (s.tcp[0] + d[0], s.tcp[1] + d[1], s.tcp[2] + d[2])
         moved = any(abs(x) > 1e-12 for x in d)
+        if s.tcp is None:  # where the TCP is is unknown, but a zero offset still leaves everything as it was
+            return replace(s, placed=s.placed and not moved, picked=s.picked if not moved else None)
+        tcp = (s.tcp[0] + d[0], s.tcp[1] + d[1], s.tcp[2] + d[2])
         return replace(s, placed=s.placed and not moved, picked=s.picked if not moved else None, tcp=tcp, objects=_carry(s, s.objects, tcp))
     assert isinstance(step, Rotate)
     return s

@@ -13,7 +13,8 @@ from typing import Annotated, Union
 
 from pydantic import BaseModel, ConfigDict, Field
 
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+#: A finite number (int or float; ``true`` and ``"1"`` are not numbers).
+Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 
 ObjectId = Annotated[str, Field(min_length=1, max_length=64)]
 
@@ -35,10 +36,15 @@ class TableTarget(BaseModel):
 Target = Union[ObjectId, PixelTarget, TableTarget]
 
 
+def fmt_m(x: float, decimals: int = 3) -> str:
+    """A length (m) for a message: fixed decimals, or 3 significant digits when huge."""
+    return f"{x:.{decimals}f}" if abs(x) < 1e4 else f"{x:.3g}"
+
+
 def describe(target: Target) -> str:
     """Short human form: ``cup_1``, ``pixel (640, 360)``, ``table (0.50, 0.10) m``."""
     if isinstance(target, str):
         return target
     if isinstance(target, PixelTarget):
         return f"pixel ({target.pixel[0]:g}, {target.pixel[1]:g})"
-    return f"table ({target.table[0]:.2f}, {target.table[1]:.2f}) m"
+    return f"table ({fmt_m(target.table[0], 2)}, {fmt_m(target.table[1], 2)}) m"

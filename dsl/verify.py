@@ -18,20 +18,10 @@ from .diagnostics import Diagnostic, diag, has_errors
 from .jsonpos import join
 from .normalize import StepSource
 from .primitives import Plan
-from .resolve import Resolved, Unresolved, resolve
+from .resolve import resolve_step
 from .scene import Scene
 from .state import Geometry, initial_state
 from .state import apply as apply_step
-
-#: Target fields of each action and whether they must name an object.
-_TARGET_FIELDS: dict[str, tuple[tuple[str, bool], ...]] = {
-    "pick": (("target", True),),
-    "pour": (("target", True),),
-    "swap": (("a", True), ("b", True)),
-    "put": (("target", False),),
-    "move_to": (("target", False),),
-}
-
 
 @dataclass(frozen=True)
 class VerifyConfig:
@@ -101,13 +91,8 @@ def verify(
     findings: list[Finding] = []
     state = initial_state(scene)
     for i, step in enumerate(plan.steps):
-        targets: dict[str, Resolved] = {}
-        for fld, need_object in _TARGET_FIELDS.get(step.action, ()):
-            r = resolve(getattr(step, fld), scene, need_object)
-            if isinstance(r, Unresolved):
-                findings.append(Finding(r.code, r.message, i, fld, r.hint))
-            else:
-                targets[fld] = r
+        targets, unresolved = resolve_step(step, scene)
+        findings.extend(Finding(r.code, r.message, i, fld, r.hint) for fld, r in unresolved.items())
         after = apply_step(step, i, state, targets, scene, geo)
         ctx = StepContext(i, step, state, after, targets, scene, geo, plan)
         for c in active:

@@ -15,7 +15,8 @@ from collections.abc import Iterable
 
 from ..primitives import Pick, Plan, Pour, Put, Swap
 from ..scene import Scene
-from ..state import PlanState
+from ..state import PlanState, held_name
+from ..targets import describe, fmt_m
 from .base import Finding, StepContext
 
 
@@ -28,13 +29,13 @@ class ArgumentCheck:
     def check_step(self, ctx: StepContext) -> Iterable[Finding]:
         step, s, scene, i = ctx.step, ctx.before, ctx.scene, ctx.index
         r = ctx.targets.get("target")
-        oid = r.object_id if r is not None and r.kind == "object" else None
+        oid = held_name(step.target, r) if isinstance(step, (Pick, Put, Pour)) else None  # what the target names
         if isinstance(step, (Put, Pour)) and s.holding is not None and oid == s.holding:
             yield Finding("FAM104", f"{step.action} onto {oid}, the object being held", i, "target", "name the object or place it should go onto")
             return
-        if scene is None:
-            if isinstance(step, Swap) and ctx.targets.get("a") == ctx.targets.get("b") and "a" in ctx.targets:
-                yield Finding("FAM108", "swap of an object with itself", i, "b")
+        if scene is None:  # only the same id, or the very same pixel, is surely the same object
+            if isinstance(step, Swap) and step.a == step.b:
+                yield Finding("FAM108", f"swap of {describe(step.a)} with itself", i, "b")
             return
         if isinstance(step, Pick) and oid is not None:
             obj = scene.object(oid)
@@ -54,7 +55,7 @@ class ArgumentCheck:
             for other_id, pose in s.objects.items():
                 other = scene.object(other_id)
                 if other_id != s.holding and other is not None and _over(other, pose.center, r.xy):
-                    yield Finding("FAM112", f"the table position ({r.xy[0]:.2f}, {r.xy[1]:.2f}) m is taken by {other_id}", i, "target", "choose a free spot, or put it onto the object by id")
+                    yield Finding("FAM112", f"the table position ({fmt_m(r.xy[0], 2)}, {fmt_m(r.xy[1], 2)}) m is taken by {other_id}", i, "target", "choose a free spot, or put it onto the object by id")
                     break
         elif isinstance(step, Swap):
             ra, rb = ctx.targets.get("a"), ctx.targets.get("b")

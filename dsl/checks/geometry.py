@@ -21,6 +21,7 @@ from collections.abc import Iterable
 from ..primitives import CloseGripper, Move, MoveTo, Pick, Plan, Pour, Put, Swap
 from ..scene import Scene
 from ..state import PlanState, clearance_tcp_z, lowest_point, tallest_top, target_xy
+from ..targets import fmt_m
 from .base import Finding, StepContext
 
 _TOL = 1e-6
@@ -43,7 +44,7 @@ class GeometryCheck:
                 continue
             if not (ws.min[0] - _TOL <= xy[0] <= ws.max[0] + _TOL and ws.min[1] - _TOL <= xy[1] <= ws.max[1] + _TOL):
                 what = r.object_id or "the target"
-                yield Finding("FAM301", f"{what} at ({xy[0]:.3f}, {xy[1]:.3f}) m is outside the workspace x {ws.min[0]:g}..{ws.max[0]:g}, y {ws.min[1]:g}..{ws.max[1]:g}", i, name)
+                yield Finding("FAM301", f"{what} at ({fmt_m(xy[0])}, {fmt_m(xy[1])}) m is outside the workspace x {ws.min[0]:g}..{ws.max[0]:g}, y {ws.min[1]:g}..{ws.max[1]:g}", i, name)
         travel_holding = self._travel_holding(step, s)
         if travel_holding is not False:
             z = clearance_tcp_z(s, scene, ctx.geometry, travel_holding)  # type: ignore[arg-type]

@@ -6,8 +6,9 @@ without a put between them); put and pour need a held object; swap needs an
 open, empty gripper; opening while an object hangs in mid-air (after the lift
 that follows a grasp, a move, a pour) drops it. Warnings: a plan that ends
 holding, a put never followed by ``open_gripper``, a redundant gripper command
-(a first ``open_gripper`` is never redundant), a pick not followed by
-``close_gripper``.
+(a first ``open_gripper`` is never redundant), a pick whose grasp pose is
+left (or the plan ends there) without ``close_gripper`` (a ``rotate`` to align
+the fingers keeps the pose).
 """
 
 from __future__ import annotations
@@ -28,7 +29,8 @@ class GripperCheck:
 
     def check_step(self, ctx: StepContext) -> Iterable[Finding]:
         s, i, step = ctx.before, ctx.index, ctx.step
-        if s.picked_at is not None and s.picked_at == i - 1 and not isinstance(step, CloseGripper):
+        left = ctx.after.picked is None or ctx.after.picked_at != s.picked_at  # the grasp pose is given up
+        if s.picked is not None and s.picked_at is not None and left and not isinstance(step, CloseGripper):
             yield Finding("FAM211", f"the pick at step {s.picked_at} is not followed by close_gripper; the object is never grasped", s.picked_at, hint="add close_gripper right after the pick")
         if isinstance(step, Pick):
             if s.pick_without_put is not None:
@@ -55,7 +57,7 @@ class GripperCheck:
 
     def finish(self, final: PlanState, plan: Plan, scene: Scene | None) -> Iterable[Finding]:
         last = len(plan.steps) - 1 if plan.steps else None
-        if final.picked_at is not None and final.picked_at == last:
+        if final.picked is not None and final.picked_at is not None:
             yield Finding("FAM211", f"the plan ends at the grasp pose of step {final.picked_at} without close_gripper", final.picked_at)
         if final.unreleased_put is not None:
             yield Finding("FAM209", f"the put at step {final.unreleased_put} is never followed by open_gripper", final.unreleased_put, hint="add open_gripper after the put")
