@@ -9,5 +9,5 @@ if command -v apt-get >/dev/null 2>&1; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends libegl1 libegl-mesa0 libgl1-mesa-dri >/dev/null
 fi
-python3 -m pip install -q --disable-pip-version-check -e ".[dev,aria]"
+python3 -m pip install -q --disable-pip-version-check -e ".[dev,aria,bench]"
 echo "famhri-rt installed: $(command -v famhri) $(command -v famhri-lint)"

@@ -1,0 +1,66 @@
+"""Scene objects and the table as python-fcl collision objects.
+
+A :class:`famhri_rt.dsl.scene.SceneObject` is a box of full extents
+``(sx, sy, sz)`` or an upright cylinder of diameter ``sx`` and height ``sz``,
+centred at ``position`` and turned by ``yaw`` (rad) about +z. FCL's box is
+centred and its cylinder is centred with its axis along z, so both map directly.
+The table is a thin box (``thickness`` m) whose top face is at
+``table_height``, large enough to cover the workspace. Each obstacle carries a
+bounding sphere (centre, radius in m) for the prefilter.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import fcl
+import numpy as np
+
+from famhri_rt.dsl.scene import Scene, SceneObject
+
+TABLE_ID = "__table__"
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """An FCL object with its id, bounding sphere and whether it is the table."""
+
+    id: str
+    obj: fcl.CollisionObject
+    centre: np.ndarray
+    radius: float
+    is_table: bool = False
+
+
+def _yaw(yaw: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def object_obstacle(o: SceneObject) -> Obstacle:
+    """FCL box or cylinder of a scene object."""
+    sx, sy, sz = o.size
+    if o.shape == "cylinder":
+        geom = fcl.Cylinder(sx / 2.0, sz)
+        radius = math.hypot(sx / 2.0, sz / 2.0)
+    else:
+        geom = fcl.Box(sx, sy, sz)
+        radius = 0.5 * math.sqrt(sx * sx + sy * sy + sz * sz)
+    p = np.asarray(o.position, dtype=float)
+    return Obstacle(o.id, fcl.CollisionObject(geom, fcl.Transform(_yaw(o.yaw), p)), p, radius)
+
+
+def table_obstacle(height: float, half_extent: float = 1.5, thickness: float = 0.02) -> Obstacle:
+    """The table top as a ``2 half_extent`` square slab whose top is at ``height`` (m)."""
+    p = np.array([0.0, 0.0, height - thickness / 2.0])
+    geom = fcl.Box(2.0 * half_extent, 2.0 * half_extent, thickness)
+    return Obstacle(TABLE_ID, fcl.CollisionObject(geom, fcl.Transform(np.eye(3), p)), p,
+                    math.sqrt(2.0) * half_extent + thickness, is_table=True)
+
+
+def scene_obstacles(scene: Scene, exclude: frozenset[str] = frozenset()) -> list[Obstacle]:
+    """The table and every scene object whose id is not in ``exclude``."""
+    obs = [table_obstacle(scene.table_height)]
+    obs.extend(object_obstacle(o) for o in scene.objects if o.id not in exclude)
+    return obs

@@ -1,0 +1,256 @@
+"""Differential IK as one persistent, warm-started OSQP problem per tick.
+
+Variables ``x = [dq (7, rad/s); s (m/s)]``; the slack ``s >= 0`` is shared by
+the collision rows and exists only when ``max_collision_rows > 0``. The cost
+(handed to OSQP as ``1/2 x^T P x + g^T x`` with ``P = 2 H``, or equivalently
+``P = H`` after halving the whole cost, which is what is sent) is
+
+    ||J dq - v_des||^2_W + lambda^2 ||dq||^2 + w_p (n^T (dq - k_p (q_nom - q)))^2 + rho s^2
+
+- ``v_des = [v_ref + K_p (p_ref - p);  w_ref + K_r log(R_ref R^T)]``: the
+  reference twist as feed-forward plus the pose error (m, rad) as feedback;
+- ``lambda^2 = lambda_0^2 + lambda_max^2 (1 - m / m_0)^2`` when the
+  manipulability ``m = sqrt(det(J J^T))`` is below ``m_0``: damped least
+  squares that stays well-conditioned through singularities;
+- ``n`` spans the null space of the 6x7 ``J``: its entries are the signed
+  6x6 minors ``n_i = (-1)^i det(J without column i)`` (the generalised cross
+  product, ``J n = 0``), and by Cauchy-Binet ``|n|^2 = det(J J^T)``, so the
+  same seven determinants give the manipulability. The posture pull toward
+  ``q_nom`` acts only along ``n`` and never fights the tracking; it also fixes
+  the self-motion that would otherwise be decided by solver noise (seen as
+  acceleration spikes of opposite joints 1 and 3 at rest). Near a singularity
+  ``n`` shrinks with the manipulability and the damping takes over.
+
+Constraints: the box of :class:`JointVelocityBounds` (position limits with a
+margin, velocity limits, acceleration limits relative to the last command) and
+up to ``max_collision_rows`` velocity dampers ``-J_n dq - s <= b(d)``.
+
+The sparsity pattern is fixed at construction (dense upper 7x7 Hessian block,
+the slack's diagonal, identity box rows, dense damper rows); each tick only
+updates values and OSQP warm-starts from the previous solution. Unused damper
+rows have zero coefficients and an infinite bound; ``A`` is re-sent only when
+damper rows change. A failed solve returns a status with ``ok = False`` (and
+the previous command as ``dq``), never raises.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import osqp
+import pinocchio as pin
+from scipy import sparse
+from scipy.linalg.lapack import dgesv
+
+from famhri_rt.ik.bounds import JointVelocityBounds
+from famhri_rt.ik.config import DiffIKConfig
+from famhri_rt.ik.dampers import CollisionRow, active_rows, damper_bound
+from famhri_rt.ik.qp_status import DiffIKStatus, status_from_osqp
+from famhri_rt.kinematics.panda import PandaKinematics
+from famhri_rt.motion.state import CartesianState
+
+_INF = 1e30
+_N = 7
+
+
+@dataclass(slots=True)
+class DiffIKResult:
+    """``dq`` (rad/s; the last command when not ``ok``), status and diagnostics (m, rad)."""
+
+    dq: np.ndarray
+    status: DiffIKStatus
+    position_error: float
+    rotation_error: float
+    slack: float
+    relaxed_bounds: bool
+    active_collision_rows: int
+
+    @property
+    def ok(self) -> bool:
+        """True when the command may be sent."""
+        return self.status in (DiffIKStatus.SOLVED, DiffIKStatus.SOLVED_INACCURATE)
+
+
+def man_check(m: float) -> float:
+    """0 for a finite manipulability, the value itself (nan/inf) otherwise."""
+    return 0.0 if math.isfinite(m) else m
+
+
+class DiffIK:
+    """The per-tick QP; build once, call :meth:`step` every period."""
+
+    def __init__(self, kinematics: PandaKinematics, config: DiffIKConfig | None = None) -> None:
+        self.kin, self.cfg = kinematics, config or DiffIKConfig()
+        c = self.cfg
+        m = c.max_collision_rows
+        self._nx = _N + (1 if m > 0 else 0)
+        self._nc = self._nx + m
+        p_pat = np.zeros((self._nx, self._nx))
+        p_pat[:_N, :_N] = np.triu(np.ones((_N, _N)))
+        a_pat = np.zeros((self._nc, self._nx))
+        a_pat[:self._nx, :self._nx] = np.eye(self._nx)
+        a_pat[self._nx:, :] = 1.0
+        self._Pd = np.zeros((self._nx, self._nx))
+        self._A_dense = np.zeros((self._nc, self._nx))
+        self._A_dense[:self._nx, :self._nx] = np.eye(self._nx)
+        self._l = np.full(self._nc, -_INF)
+        self._u = np.full(self._nc, _INF)
+        if m > 0:
+            p_pat[_N, _N] = 1.0
+            self._Pd[_N, _N] = c.slack_weight
+            self._A_dense[self._nx:, _N] = -1.0
+            self._l[_N] = 0.0
+        self._P, self._A = sparse.csc_matrix(p_pat), sparse.csc_matrix(a_pat)
+        self._p_idx, self._a_idx = self._pattern(self._P), self._pattern(self._A)
+        # Px = H[upper triangle in CSC order] (+ the slack weight rho, the last column).
+        self._h_idx = (self._p_idx[0][: 28], self._p_idx[1][: 28])
+        self._Px = self._Pd[self._p_idx].copy()
+        self._qv = np.zeros(self._nx)
+        self._w = np.array([c.w_linear] * 3 + [c.w_angular] * 3)
+        self._bounds = JointVelocityBounds(c)
+        self._minor_cols = np.array([[j for j in range(_N) if j != i] for i in range(_N)])
+        self._alt = np.array([(-1.0) ** i for i in range(_N)])
+        self.manipulability = float("nan")
+        self._A7 = np.zeros((_N, _N), order="F")
+        self._e7 = np.zeros(_N)
+        self._e7[-1] = 1.0
+        self._Jaug = np.zeros((_N, _N))  # rows: sqrt(W) J (6), sqrt(w_p) n^T (1)
+        self._vaug = np.zeros(_N)
+        self._sqrt_wp = math.sqrt(c.posture_weight)
+        self._n_prev = np.zeros(_N)
+        self._v_des = np.zeros(6)
+        self._sqrt_w = np.sqrt(self._w)[:, None]
+        self._lam2, self._lam_eye = -1.0, np.zeros((_N, _N))
+        self._solver: osqp.OSQP | None = None
+        self._ext = None
+        self._a_dirty = True
+        self._had_rows = False
+
+    @staticmethod
+    def _pattern(M: sparse.csc_matrix) -> tuple[np.ndarray, np.ndarray]:
+        cols = np.repeat(np.arange(M.shape[1]), np.diff(M.indptr))
+        return M.indices.copy(), cols
+
+    def _null_space(self, J: np.ndarray) -> tuple[np.ndarray, float, float]:
+        """Unit null-space direction ``n``, manipulability ``m`` and ``lambda^2``.
+
+        Fast path: with ``A = [J; n_prev^T]`` (the last tick's direction),
+        ``A x = e_7`` gives ``J x = 0`` and ``x = adj(A) e_7 / det(A)``, the
+        signed minors over ``det(A)``; so ``n = x / |x|`` and
+        ``m = |det(A)| |x|``, from one LAPACK ``dgesv`` (LU and solve; numpy's
+        ``linalg`` wrappers cost several times more for a 7x7). When ``n_prev``
+        is nearly orthogonal to the null space (``|x| > 10``, a start or a
+        singular ``J``) the seven minors are computed directly.
+        """
+        c = self.cfg
+        A = self._A7
+        A[:6] = J
+        A[6] = self._n_prev
+        lu, _, x, info = dgesv(A, self._e7)
+        nx = math.sqrt(float(x @ x)) if info == 0 else math.inf
+        if math.isfinite(nx) and nx < 10.0:
+            # |det(A)| is the product of |U_ii| (the row swaps only flip its sign)
+            n, man = x / nx, abs(math.prod(lu.diagonal().tolist())) * nx
+        else:
+            minors = np.linalg.det(J.T[self._minor_cols]) * self._alt
+            man = math.sqrt(float(minors @ minors))
+            n = minors / man if man > 1e-12 else np.zeros(_N)
+        if man > 1e-12:
+            self._n_prev = n
+        extra = c.damping_max * max(0.0, 1.0 - man / c.manipulability_threshold)
+        return n, man, c.damping * c.damping + extra * extra
+
+    def _collision_rows(self, collisions: list[CollisionRow] | None) -> int:
+        c, A, u, nx = self.cfg, self._A_dense, self._u, self._nx
+        if not collisions and not self._had_rows:
+            return 0
+        A[nx:, :_N] = 0.0
+        u[nx:] = _INF
+        rows = active_rows(collisions or [], c.dampers, c.max_collision_rows)
+        for i, row in enumerate(rows):
+            A[nx + i, :_N] = -row.distance_rate_row()
+            u[nx + i] = damper_bound(row.distance, c.dampers)
+        self._had_rows = bool(rows)
+        self._a_dirty = True
+        return len(rows)
+
+    def step(self, q: np.ndarray, dq_prev: np.ndarray, ref: CartesianState, q_nom: np.ndarray,
+             collisions: list[CollisionRow] | None = None) -> DiffIKResult:
+        """Joint velocity (rad/s) for the next period at measured/commanded ``q`` (rad).
+
+        ``ref`` is the reference at the *current* time: its twist is the
+        feed-forward over the coming period.
+        """
+        c = self.cfg
+        pose, J = self.kin.tcp_pose_and_jacobian(q)
+        e_p = ref.p - pose.translation
+        e_r = pin.log3(ref.R @ pose.rotation.T)
+        v_des = self._v_des
+        v_des[:3] = ref.v + c.k_position * e_p
+        v_des[3:] = ref.w + c.k_rotation * e_r
+        n, self.manipulability, lam2 = self._null_space(J)
+        if lam2 != self._lam2:
+            self._lam2, self._lam_eye = lam2, lam2 * np.eye(_N)
+        # H = J^T W J + w_p n n^T + lambda^2 I and g = -(J^T W v_des + w_p k_p (n^T (q_nom - q)) n),
+        # both from the stacked matrix Jaug = [sqrt(W) J; sqrt(w_p) n^T].
+        Ja, va = self._Jaug, self._vaug
+        np.multiply(J, self._sqrt_w, out=Ja[:6])
+        Ja[6] = self._sqrt_wp * n
+        H = Ja.T @ Ja
+        H += self._lam_eye
+        Px = self._Px
+        Px[:28] = H[self._h_idx]
+        np.multiply(self._sqrt_w[:, 0], v_des, out=va[:6])
+        va[6] = (self._sqrt_wp * c.k_posture) * float(n @ (q_nom - q))
+        self._qv[:_N] = Ja.T @ va
+        self._qv[:_N] *= -1.0
+        lo, hi, relaxed = self._bounds(q, dq_prev)
+        self._l[:_N], self._u[:_N] = lo, hi
+        n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
+        ep, er = math.sqrt(float(e_p @ e_p)), math.sqrt(float(e_r @ e_r))
+        if not math.isfinite(ep + er + man_check(self.manipulability) + float(self._qv.sum())):
+            return DiffIKResult(dq_prev.copy(), DiffIKStatus.FAILED, ep, er, math.nan, relaxed, n_rows)
+        try:
+            x, status_val = self._solve(Px)
+        except (ValueError, RuntimeError, TypeError, osqp.OSQPException):
+            return DiffIKResult(dq_prev.copy(), DiffIKStatus.FAILED, ep, er, math.nan, relaxed, n_rows)
+        status = status_from_osqp(status_val)
+        if x is None or not math.isfinite(float(x.sum())):
+            status = DiffIKStatus.FAILED if status == DiffIKStatus.SOLVED else status
+        if status in (DiffIKStatus.INFEASIBLE, DiffIKStatus.FAILED):
+            return DiffIKResult(dq_prev.copy(), status, ep, er, math.nan, relaxed, n_rows)
+        slack = float(x[_N]) if self._nx > _N else 0.0
+        return DiffIKResult(x[:_N].copy(), status, ep, er, slack, relaxed, n_rows)
+
+    def _solve(self, Px: np.ndarray) -> tuple[np.ndarray, int]:
+        """Set up on the first call, then update values and solve warm-started.
+
+        After setup the compiled solver object of ``osqp`` (the ``_solver``
+        attribute of :class:`osqp.OSQP`) is called directly when present: the
+        Python wrapper's ``update``/``solve`` keep a derivative cache and build
+        a namespace of every info field, which costs more than the solve of a
+        problem this small. The public API is the fallback.
+        """
+        Ax = self._A_dense[self._a_idx] if self._a_dirty else None
+        if self._solver is None:
+            self._P.data[:] = Px
+            self._A.data[:] = self._A_dense[self._a_idx]
+            self._solver = osqp.OSQP()
+            self._solver.setup(self._P, self._qv, self._A, self._l, self._u, verbose=False, warm_starting=True,
+                               polishing=False, eps_abs=1e-6, eps_rel=1e-6, max_iter=4000, check_termination=5)
+            self._ext = getattr(self._solver, "_solver", None)
+            self._a_dirty = False
+            res = self._solver.solve(raise_error=False)
+            return res.x, int(res.info.status_val)
+        self._a_dirty = False
+        if self._ext is not None:
+            self._ext.update_data_vec(q=self._qv, l=self._l, u=self._u)
+            self._ext.update_data_mat(P_x=Px, P_i=None, A_x=Ax, A_i=None)
+            self._ext.solve()
+            return self._ext.solution.x, int(self._ext.info.status_val)
+        kw = {"Ax": Ax} if Ax is not None else {}
+        self._solver.update(q=self._qv, l=self._l, u=self._u, Px=Px, **kw)
+        res = self._solver.solve(raise_error=False)
+        return res.x, int(res.info.status_val)

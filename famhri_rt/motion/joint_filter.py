@@ -1,0 +1,96 @@
+"""Joint-space jerk filter between the diff-IK QP and the arm.
+
+The QP returns a joint velocity ``dq_qp`` (rad/s) each tick; its acceleration
+rows bound ``|dq_qp - dq_prev| / dt`` but not the jerk, and solver noise shows
+in finite differences at 1 kHz. What the arm receives must satisfy
+
+    |dq| <= f_v dq_max,   |ddq| <= f_a ddq_max,   |dddq| <= f_j dddq_max
+
+(Panda table times safety factors) in finite differences at ``dt``.
+
+Each tick the filter first checks whether taking the QP's velocity as it is
+respects those bounds from the last commanded state ``(q, dq, ddq)``: the
+implied acceleration ``a = (dq_qp - dq) / dt`` and jerk ``(a - ddq) / dt`` are
+within bounds, and the velocity can still be stopped short of its bound with
+the jerk available, ``|dq_qp + a |a| / (2 j)| <= dq_max``. Then it passes the
+command through unchanged (the common case: a smooth reference gives QP output
+far below these bounds), integrating ``q += (dq + dq_qp) dt / 2``. Otherwise it
+runs one period of Ruckig in velocity control from ``(q, dq, ddq)`` toward
+``dq_qp`` and the QP's acceleration (clipped), which is jerk-limited by
+construction and handles states near the velocity bound. A time-optimal
+Ruckig step used as a tracker on *every* tick would lag a moving target and
+chatter at the acceleration bound inside the QP's feedback loop (seen on the
+circle test), hence the pass-through.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import ruckig
+
+from famhri_rt.motion.joint_limits import ScaledJointLimits
+
+
+@dataclass(frozen=True)
+class JointCommandState:
+    """Commanded joint state: ``q`` (rad), ``dq`` (rad/s), ``ddq`` (rad/s^2)."""
+
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+
+
+class JointFilter:
+    """7-DoF jerk limiter; one :meth:`step` per control period ``dt`` (s)."""
+
+    def __init__(self, q0: np.ndarray, dt: float = 0.001, limits: ScaledJointLimits | None = None) -> None:
+        self.dt, self.limits = dt, limits or ScaledJointLimits()
+        n = len(q0)
+        self._otg = ruckig.Ruckig(n, dt)
+        self._ip = ruckig.InputParameter(n)
+        self._op = ruckig.OutputParameter(n)
+        self._ip.control_interface = ruckig.ControlInterface.Velocity
+        self._ip.max_velocity = self.limits.dq_max.tolist()
+        self._ip.max_acceleration = self.limits.ddq_max.tolist()
+        self._ip.max_jerk = self.limits.dddq_max.tolist()
+        self.result = ruckig.Result.Finished
+        self.active = False
+        self.reset(q0)
+
+    def reset(self, q: np.ndarray, dq: np.ndarray | None = None, ddq: np.ndarray | None = None) -> None:
+        """Re-seed from a commanded state (zeros by default)."""
+        n = len(q)
+        dq = np.zeros(n) if dq is None else np.asarray(dq, dtype=float)
+        ddq = np.zeros(n) if ddq is None else np.asarray(ddq, dtype=float)
+        self.state = JointCommandState(np.array(q, dtype=float), dq.copy(), ddq.copy())
+
+    @property
+    def failed(self) -> bool:
+        """True when the last Ruckig call returned an error (the state was held)."""
+        return int(self.result) < 0
+
+    def step(self, dq_target: np.ndarray) -> JointCommandState:
+        """The next commanded state, as close to ``dq_target`` (rad/s) as the bounds allow."""
+        lim, dt, s = self.limits, self.dt, self.state
+        vmax, amax, jmax = lim.dq_max, lim.ddq_max, lim.dddq_max
+        a = (dq_target - s.dq) / dt
+        stop = dq_target + a * np.abs(a) / (2.0 * jmax)
+        if (np.all(np.abs(a) <= amax) and np.all(np.abs(a - s.ddq) <= jmax * dt)
+                and np.all(np.abs(stop) <= vmax) and np.all(np.isfinite(dq_target))):
+            self.active, self.result = False, ruckig.Result.Working
+            self.state = JointCommandState(s.q + 0.5 * (s.dq + dq_target) * dt, np.array(dq_target, dtype=float), a)
+            return self.state
+        self.active = True
+        target = np.clip(np.nan_to_num(dq_target), -vmax, vmax)
+        ip = self._ip
+        ip.current_position, ip.current_velocity, ip.current_acceleration = s.q.tolist(), s.dq.tolist(), s.ddq.tolist()
+        ip.target_velocity = target.tolist()
+        ip.target_acceleration = np.where(np.abs(target) >= vmax, 0.0, np.clip(a, -amax, amax)).tolist()
+        self.result = self._otg.update(ip, self._op)
+        if int(self.result) < 0:
+            return self.state
+        o = self._op
+        self.state = JointCommandState(np.array(o.new_position), np.array(o.new_velocity), np.array(o.new_acceleration))
+        return self.state

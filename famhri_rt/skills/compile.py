@@ -1,0 +1,220 @@
+"""Primitive -> motion segments, following ARCHITECTURE.md's primitive table.
+
+- pick: rise to clearance, travel above the object, descend to the grasp pose
+  (the object's shape centre), fingers open;
+- close_gripper: close; right after a pick, grasp and lift to clearance;
+- put: carry at clearance above the place point, lower the object until its
+  bottom is ``place_gap`` above the support;
+- open_gripper: open; after a put, release and retreat to clearance;
+- pour: carry beside the target (``pour_offset`` from its centre, towards the
+  robot, the cup's bottom ``pour_lift`` above the target's top), tilt about
+  the horizontal axis that turns the cup's mouth towards the target, hold,
+  tilt back, and end above the target at clearance;
+- swap(a, b): a to a free spot, b to a's place, a to b's place;
+- move_to: hover above the target at clearance; move: a straight line by the
+  offset; rotate: turn the gripper about the vertical by the angle.
+
+Clearance is the verifier's (:func:`famhri_rt.dsl.state.clearance_tcp_z`):
+the fingertips and any held object stay ``margin`` above the tallest other
+object during horizontal travel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from famhri_rt.dsl.primitives import CloseGripper, Move, MoveTo, OpenGripper, Pick, Plan, Pour, Put, Rotate, Swap
+from famhri_rt.dsl.resolve import Resolved, resolve
+from famhri_rt.dsl.scene import Scene
+from famhri_rt.dsl.state import ObjectPose, PlanState, clearance_tcp_z, half_height, target_xy, top_of
+
+from .config import SkillConfig
+from .free_spot import free_spot
+from .placement import place_xy
+from .segment import Segment, down_with_yaw, rot_axis, rot_z, yaw_of
+
+LIQUID, TABLE = "liquid", "table"
+
+
+class SkillError(RuntimeError):
+    """A step cannot be turned into motion (e.g. its target no longer resolves)."""
+
+
+class _Builder:
+    """Appends segments while tracking the commanded TCP pose."""
+
+    def __init__(self, step: int, pos: np.ndarray, rot: np.ndarray) -> None:
+        self.step, self.pos, self.rot = step, np.asarray(pos, float).copy(), np.asarray(rot, float).copy()
+        self.out: list[Segment] = []
+
+    def move(self, name: str, pos: np.ndarray, rot: np.ndarray | None = None, **kw: object) -> None:
+        rot = self.rot if rot is None else rot
+        self.out.append(Segment("move", name, self.step, position=np.asarray(pos, float), rotation=np.asarray(rot, float), **kw))  # type: ignore[arg-type]
+        self.pos, self.rot = np.asarray(pos, float), np.asarray(rot, float)
+
+    def gripper(self, name: str, width: float, force: float, **kw: object) -> None:
+        self.out.append(Segment("gripper", name, self.step, width=width, force=force, **kw))  # type: ignore[arg-type]
+
+    def wait(self, name: str, duration: float, **kw: object) -> None:
+        self.out.append(Segment("wait", name, self.step, duration=duration, **kw))  # type: ignore[arg-type]
+
+    def travel(self, xy: tuple[float, float], z: float, rot: np.ndarray, holding: str | None, ok: frozenset[str], name: str) -> None:
+        """Rise to ``z`` if below it, then go to ``(xy, z)`` turning to ``rot`` on the way."""
+        if self.pos[2] < z - 1e-3:
+            self.move("rise", np.array([self.pos[0], self.pos[1], z]), holding=holding, contact_ok=ok, transit=True)
+        self.move(name, np.array([xy[0], xy[1], z]), rot, holding=holding, contact_ok=ok, transit=True)
+
+
+def _grasp_yaw(scene: Scene, oid: str, current: float) -> float:
+    """Gripper yaw (rad) for a grasp: across a box's narrow side (the equivalent yaw nearest ``current``), else ``current``."""
+    o = scene.object(oid)
+    if o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3:
+        return current
+    base = o.yaw + (np.pi / 2 if o.size[0] < o.size[1] else 0.0)
+    return current + float((base - current + np.pi / 2) % np.pi - np.pi / 2)
+
+
+def _resolve(step_target: object, scene: Scene, need_object: bool) -> Resolved:
+    r = resolve(step_target, scene, need_object)  # type: ignore[arg-type]
+    if not isinstance(r, Resolved):
+        raise SkillError(f"{r.code}: {r.message}")
+    return r
+
+
+def _support_chain(state: PlanState, oid: str) -> frozenset[str]:
+    """``oid`` and everything under it down to the table (a fruit, its plate, the table)."""
+    out, cur = {oid, TABLE}, oid
+    while cur in state.objects and state.objects[cur].support not in ("gripper", TABLE, *out):
+        cur = state.objects[cur].support
+        out.add(cur)
+    return frozenset(out)
+
+
+def compile_step(plan: Plan, index: int, state: PlanState, scene: Scene, tcp_pos: np.ndarray, tcp_rot: np.ndarray, cfg: SkillConfig = SkillConfig()) -> list[Segment]:
+    """Segments for step ``index`` of a verified plan, from the state and TCP pose before it."""
+    step = plan.steps[index]
+    geo = cfg.geometry
+    b = _Builder(index, tcp_pos, tcp_rot)
+    held = state.holding
+    if isinstance(step, Pick):
+        oid = _resolve(step.target, scene, True).object_id
+        assert oid is not None
+        c = np.asarray(state.objects[oid].center)
+        rot = down_with_yaw(_grasp_yaw(scene, oid, yaw_of(b.rot)))
+        b.travel((c[0], c[1]), clearance_tcp_z(state, scene, geo, None), rot, None, frozenset({LIQUID}), "approach")
+        b.move("descend", c, speed=cfg.descend_speed, approach=frozenset({oid}), contact_ok=frozenset({oid, LIQUID}), transit=True)
+    elif isinstance(step, CloseGripper):
+        if state.picked is not None and held is None:
+            oid = state.picked
+            under = _support_chain(state, oid)
+            b.gripper("grasp", 0.0, cfg.grasp_force, holding=oid, contact_ok=under | {LIQUID})
+            lifted = replace(state, holding=oid)
+            z = clearance_tcp_z(lifted, scene, geo, oid)
+            b.move("lift", np.array([b.pos[0], b.pos[1], z]), speed=cfg.descend_speed, holding=oid, contact_ok=under | {LIQUID}, transit=False)
+        else:
+            b.gripper("close", 0.0, cfg.grasp_force, holding=held, contact_ok=frozenset({held, LIQUID} - {None}))  # type: ignore[arg-type]
+    elif isinstance(step, OpenGripper):
+        if held is not None and state.placed:
+            under = _support_chain(state, held)
+            b.gripper("release", cfg.open_width, 0.0, contact_ok=under | {LIQUID})
+            after = replace(state, holding=None, placed=False)
+            z = clearance_tcp_z(after, scene, geo, None)
+            b.move("retreat", np.array([b.pos[0], b.pos[1], z]), speed=cfg.descend_speed, approach=frozenset({held}), contact_ok=under | {LIQUID}, transit=True)
+        else:
+            b.gripper("open", cfg.open_width, 0.0, contact_ok=frozenset({LIQUID}))
+    elif isinstance(step, Put):
+        _put(b, plan, index, state, scene, _resolve(step.target, scene, False), cfg)
+    elif isinstance(step, Pour):
+        _pour(b, state, scene, _resolve(step.target, scene, True), cfg)
+    elif isinstance(step, Swap):
+        _swap(b, plan, index, state, scene, _resolve(step.a, scene, True), _resolve(step.b, scene, True), cfg)
+    elif isinstance(step, MoveTo):
+        xy = target_xy(state, _resolve(step.target, scene, False))
+        assert xy is not None
+        b.travel(xy, clearance_tcp_z(state, scene, geo, held), b.rot, held, frozenset({LIQUID} | ({held} if held else set())), "hover")
+    elif isinstance(step, Move):
+        d = np.asarray(step.offset.base_vector())
+        ok = frozenset({LIQUID} | ({held} if held else set()))
+        b.move("move", b.pos + d, holding=held, contact_ok=ok, transit=True)
+    elif isinstance(step, Rotate):
+        ok = frozenset({LIQUID} | ({held} if held else set()))
+        b.move("rotate", b.pos, rot_z(np.deg2rad(step.degrees)) @ b.rot, holding=held, contact_ok=ok, transit=True)
+    return b.out
+
+
+def _put(b: _Builder, plan: Plan, index: int, state: PlanState, scene: Scene, target: Resolved, cfg: SkillConfig) -> None:
+    held = state.holding
+    assert held is not None
+    geo = cfg.geometry
+    xy = place_xy(plan, index, state, scene, target, cfg)
+    if target.kind == "object" and target.object_id != held:
+        base, support = top_of(state, scene, target.object_id), _support_chain(state, target.object_id)  # type: ignore[arg-type]
+    else:
+        base, support = scene.table_height, frozenset({TABLE})
+    b.travel(xy, clearance_tcp_z(state, scene, geo, held), b.rot, held, frozenset({held, LIQUID}), "carry")
+    z = base + half_height(scene, held) + cfg.place_gap
+    b.move("place", np.array([xy[0], xy[1], z]), speed=cfg.descend_speed, holding=held, approach=support, contact_ok=support | {held, LIQUID})
+
+
+def _pour(b: _Builder, state: PlanState, scene: Scene, target: Resolved, cfg: SkillConfig) -> None:
+    held = state.holding
+    assert held is not None and target.object_id is not None
+    geo = cfg.geometry
+    t = np.asarray(state.objects[target.object_id].center)
+    toward_base = -t[:2] / max(np.linalg.norm(t[:2]), 1e-9)
+    spot = t[:2] + cfg.pour_offset * toward_base
+    z_clear = clearance_tcp_z(state, scene, geo, held)
+    z_pour = max(top_of(state, scene, target.object_id) + cfg.pour_lift + half_height(scene, held), z_clear)
+    ok = frozenset({held, LIQUID})
+    b.travel((spot[0], spot[1]), z_clear, b.rot, held, ok, "carry")
+    if abs(z_pour - b.pos[2]) > 1e-4:
+        b.move("pour-height", np.array([spot[0], spot[1], z_pour]), holding=held, contact_ok=ok, transit=True)
+    d = np.array([-toward_base[0], -toward_base[1], 0.0])  # from the cup towards the target
+    axis = np.cross([0.0, 0.0, 1.0], d)
+    upright = b.rot
+    b.move("tilt", b.pos, rot_axis(axis, cfg.pour_tilt) @ upright, holding=held, contact_ok=ok)
+    b.wait("pour", cfg.pour_hold, holding=held, contact_ok=ok)
+    b.move("tilt-back", b.pos, upright, holding=held, contact_ok=ok)
+    b.move("hover", np.array([t[0], t[1], z_clear]), holding=held, contact_ok=ok, transit=True)
+
+
+def _swap(b: _Builder, plan: Plan, index: int, state: PlanState, scene: Scene, ra: Resolved, rb: Resolved, cfg: SkillConfig) -> None:
+    """a -> free spot, b -> a's place, a -> b's place, each a pick, grasp, put, release."""
+    a, bb = ra.object_id, rb.object_id
+    assert a is not None and bb is not None
+    pa, pb = state.objects[a], state.objects[bb]
+    spot = free_spot(state, scene, a, cfg.free_spot_gap, avoid=((pa.center[0], pa.center[1]), (pb.center[0], pb.center[1])))
+    s = state
+    for oid, xy in ((a, spot), (bb, (pa.center[0], pa.center[1])), (a, (pb.center[0], pb.center[1]))):
+        s = _transfer(b, plan, index, s, scene, oid, xy, cfg)
+
+
+def _transfer(b: _Builder, plan: Plan, index: int, s: PlanState, scene: Scene, oid: str, xy: tuple[float, float], cfg: SkillConfig) -> PlanState:
+    """Pick ``oid``, grasp, put it on the table at ``xy``, release; returns the state after."""
+    s = replace(s, gripper="open", holding=None, placed=False)
+    _extend(b, compile_step(Plan(steps=[Pick(target=oid)]), 0, s, scene, b.pos, b.rot, cfg))
+    s = replace(s, picked=oid)
+    _extend(b, compile_step(Plan(steps=[CloseGripper()]), 0, s, scene, b.pos, b.rot, cfg))
+    s = _with_pose(replace(s, gripper="closed", holding=oid, picked=None), oid, ObjectPose(tuple(b.pos), "gripper"))  # type: ignore[arg-type]
+    _put(b, plan, index, s, scene, Resolved("position", xy=xy), cfg)
+    s = _with_pose(replace(s, placed=True), oid, ObjectPose((xy[0], xy[1], scene.table_height + half_height(scene, oid)), TABLE))
+    _extend(b, compile_step(Plan(steps=[OpenGripper()]), 0, s, scene, b.pos, b.rot, cfg))
+    b.out = [replace(seg, step=index) for seg in b.out]
+    return replace(s, holding=None, placed=False)
+
+
+def _extend(b: _Builder, segments: list[Segment]) -> None:
+    """Append ``segments`` and follow the TCP to where the last move leaves it."""
+    b.out.extend(segments)
+    for seg in reversed(segments):
+        if seg.kind == "move":
+            b.pos, b.rot = seg.position, seg.rotation  # type: ignore[assignment]
+            break
+
+
+def _with_pose(s: PlanState, oid: str, pose: ObjectPose) -> PlanState:
+    objects = dict(s.objects)
+    objects[oid] = pose
+    return replace(s, objects=objects)

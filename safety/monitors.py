@@ -1,0 +1,101 @@
+"""Per-tick checks of what the arm is commanded, against the Panda table.
+
+The joint monitor keeps the last commanded velocities and derives, by finite
+differences at the control period ``dt`` (s),
+
+    ddq_k = (dq_k - dq_{k-1}) / dt,      dddq_k = (ddq_k - ddq_{k-1}) / dt,
+
+then checks ``q_min <= q <= q_max``, ``|dq| <= dq_max``, ``|ddq| <= ddq_max`` and
+``|dddq| <= dddq_max`` joint by joint (a relative tolerance ``tol`` absorbs
+rounding). Jerk is checked from the third command on, acceleration from the
+second (the first difference needs a previous command; the monitor is seeded
+with the state at rest). The Cartesian checks bound the TCP speed ``|v|``
+(m/s) and keep the TCP inside the workspace box; the distance check flags a
+proxy distance below ``d_min`` (m). Each violation is a :class:`Fault` carrying
+the joint index, the value and the limit; the first violated check per call is
+returned (the loop stops on any of them).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from famhri_rt.safety.faults import (FLT501_JOINT_POSITION, FLT502_JOINT_VELOCITY, FLT503_JOINT_ACCELERATION,
+                                     FLT504_JOINT_JERK, FLT505_CARTESIAN_SPEED, FLT506_WORKSPACE,
+                                     FLT507_MIN_DISTANCE, FLT512_NON_FINITE, Fault)
+from famhri_rt.safety.limits import PANDA, JointLimits
+
+
+def _first_over(value: np.ndarray, limit: np.ndarray) -> int:
+    over = np.flatnonzero(np.abs(value) > limit)
+    return int(over[0]) if over.size else -1
+
+
+@dataclass
+class JointMonitor:
+    """Finite-difference limit checks of the commanded ``(q, dq)`` stream."""
+
+    dt: float = 0.001
+    limits: JointLimits = PANDA
+    tol: float = 1e-6
+    _dq_prev: np.ndarray | None = field(default=None, repr=False)
+    _ddq_prev: np.ndarray | None = field(default=None, repr=False)
+
+    def seed(self, dq: np.ndarray, ddq: np.ndarray | None = None) -> None:
+        """Start from a known commanded velocity (and acceleration), e.g. at rest."""
+        self._dq_prev = np.array(dq, dtype=float)
+        self._ddq_prev = None if ddq is None else np.array(ddq, dtype=float)
+
+    def check(self, tick: int, q: np.ndarray, dq: np.ndarray) -> Fault | None:
+        """The first violation of this command, or ``None``; updates the history."""
+        lim, s = self.limits, 1.0 + self.tol
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(dq))):
+            return Fault(FLT512_NON_FINITE, tick, {})
+        low = np.flatnonzero(q < lim.q_min - self.tol)
+        high = np.flatnonzero(q > lim.q_max + self.tol)
+        if low.size or high.size:
+            j = int(low[0]) if low.size else int(high[0])
+            bound = lim.q_min[j] if low.size else lim.q_max[j]
+            return Fault(FLT501_JOINT_POSITION, tick, {"joint": j + 1.0, "value": float(q[j]), "limit": float(bound)})
+        j = _first_over(dq, lim.dq_max * s)
+        if j >= 0:
+            return Fault(FLT502_JOINT_VELOCITY, tick, {"joint": j + 1.0, "value": float(dq[j]),
+                                                       "limit": float(lim.dq_max[j])})
+        ddq = None if self._dq_prev is None else (dq - self._dq_prev) / self.dt
+        dddq = None if ddq is None or self._ddq_prev is None else (ddq - self._ddq_prev) / self.dt
+        self._dq_prev, self._ddq_prev = np.array(dq, dtype=float), ddq
+        if ddq is not None and (j := _first_over(ddq, lim.ddq_max * s)) >= 0:
+            return Fault(FLT503_JOINT_ACCELERATION, tick, {"joint": j + 1.0, "value": float(ddq[j]),
+                                                           "limit": float(lim.ddq_max[j])})
+        if dddq is not None and (j := _first_over(dddq, lim.dddq_max * s)) >= 0:
+            return Fault(FLT504_JOINT_JERK, tick, {"joint": j + 1.0, "value": float(dddq[j]),
+                                                   "limit": float(lim.dddq_max[j])})
+        return None
+
+
+def check_cartesian_speed(tick: int, v: np.ndarray, v_max: float) -> Fault | None:
+    """FLT505 when the TCP speed ``|v|`` (m/s) exceeds ``v_max``."""
+    speed = math.sqrt(float(v @ v))
+    if speed > v_max * (1.0 + 1e-6):
+        return Fault(FLT505_CARTESIAN_SPEED, tick, {"value": speed, "limit": v_max})
+    return None
+
+
+def check_workspace(tick: int, p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Fault | None:
+    """FLT506 when the TCP position ``p`` (m) leaves the box ``[lo, hi]``."""
+    out = np.flatnonzero((p < lo) | (p > hi))
+    if out.size:
+        a = int(out[0])
+        return Fault(FLT506_WORKSPACE, tick, {"axis": float(a), "value": float(p[a]),
+                                              "min": float(lo[a]), "max": float(hi[a])})
+    return None
+
+
+def check_min_distance(tick: int, distance: float, d_min: float) -> Fault | None:
+    """FLT507 when the smallest proxy distance (m) is below ``d_min``."""
+    if distance < d_min:
+        return Fault(FLT507_MIN_DISTANCE, tick, {"value": distance, "limit": d_min})
+    return None
