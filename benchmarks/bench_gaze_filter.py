@@ -1,0 +1,524 @@
+"""Benchmark of the gaze trajectory filter: the paper's ablation table (6 methods x 8 cells).
+
+Run:  python benchmarks/bench_gaze_filter.py [--trials 500] [--seed 0] [--json]
+      [--noise paper|jitter|ring] [--sweep saccadic|smooth] [--scene all|S1|S234]
+      [--segment-choice longest|latest] [--no-speed]
+
+What it measures
+----------------
+For every method (uniform, linear, optics, last, no_optics, full) and every
+cell (short windows N <= 3 and long windows N > 3, gaze patterns G1..G4) the
+"correct referred probability" = trials whose chosen candidate is the target /
+trials. A trial with no answer (only ``optics`` can give none) counts as not
+correct; a cell where a method answers fewer than half of the trials is shown
+as "-" (``null`` in ``--json``), the paper's notation for "OPTICS clustering over
+short intervals does not work". The answer rate of ``optics`` is printed too.
+It also prints the median time of filter + decision
+(:func:`famhri_rt.fusion.conflict.resolve`, method ``full``) for N = 1..30 (on
+stderr with ``--json``, so stdout stays one JSON document).
+
+The gaze generator (all in this file)
+-------------------------------------
+Scene (table frame, cm; x right, y away from the user, z up):
+* S1: nine pawns (base 3 cm, height 5 cm) on a 3 x 3 grid, 15 cm apart; all nine
+  are candidates ("pick the pawn ...").
+* S2-S4: two cups (6 cm across, 9 cm tall), two fruits (5.5 cm), two plates
+  (21 cm, 2 cm tall) at random non-overlapping places (>= 3 cm apart) in a
+  90 x 50 cm area; the target category is drawn at random and its two
+  instances are the candidates; the other four objects are distractors gaze may
+  visit.
+Glasses camera: the Aria RGB camera, 1408 x 1408 px over ~110 degrees, taken as
+an equidistant fisheye with f = 704 px / (55 deg in rad) = 733 px/rad (near the
+axis a pinhole of that f), at 50-100 cm from the layout centre, looking down at
+35-65 degrees with a few degrees of aim and roll error. The image scale at
+distance d is f / d px/cm (14.7 px/cm at 0.5 m, 7.3 px/cm at 1 m); the filter is
+given ``px_per_cm = f / d`` with d the distance to the layout centre, what a
+caller knows from the gaze depth. Boxes and masks are the projections of the
+objects' cylinders (spheres for fruit); the object centre is the box centre.
+Gaze, in continuous time, sampled at the Aria eye-tracking rates 10, 30, 90 Hz
+with a random phase, inside word windows of 0.2-0.6 s:
+* the point looked at: on an object, its middle (cylinder axis at mid height,
+  plate top) plus a uniform offset within 30 % of its radius (35 % for plates),
+  +-25 % of its height; on the table, a table point;
+* error, ``--noise paper`` (default): per-trial calibration bias of magnitude
+  |N(1.45, 0.40)| cm, random direction, plus per-sample tracker noise 0.35 cm per
+  axis and fixational drift and microsaccades (drift: diffusion 0.01 cm^2/s;
+  microsaccades: 1.5 per s, amplitude lognormal, median 0.3 deg, sigma_log 0.5);
+  the bias distribution was solved so that the distance of fixation samples from
+  the point looked at has the paper's mean 1.58 cm and sd 0.62 cm (each run
+  prints what it measured). Two harsher error models, for robustness:
+  ``--noise jitter``, all of it white per-sample noise (sigma 1.26 cm per axis,
+  Rayleigh mean 1.58 cm, sd 0.83 cm), and ``--noise ring``, per-sample error of
+  magnitude N(1.58, 0.62) cm in a random direction (no bias).
+* saccades: main sequence duration 21 ms + 2.2 ms/deg, minimum-jerk profile;
+  primary saccades undershoot (gain N(0.93, 0.05), scatter 4 % of amplitude) and
+  a corrective saccade follows after 100-200 ms when the error exceeds 1 deg;
+* sweeps (``--sweep saccadic``, default): the gaze travels in steps along a path
+  (to or from a point 15-40 cm away: another object half of the time, else the
+  table), landing on table points along the path (lateral scatter 2 cm) with
+  short pauses of 80-200 ms between the steps; ``--sweep smooth``: the gaze moves
+  at constant speed along the path (no pauses), an idealised sweep.
+Patterns (window [0, T)):
+* G1 fixed on the target through the window;
+* G2 the window opens during a sweep towards the target, which the gaze
+  reaches at U(0.25, 0.6) T and then fixates;
+* G3 fixating the target from before the window until U(0.4, 0.75) T, then a
+  sweep away until the end;
+* G4 a sweep through the window that reaches the target at U(0.55, 0.9) T with
+  gain N(1.0, 0.1) and keeps drifting on in the sweep direction at 0-20 cm/s
+  (the paper's "due to inertia, the later gaze point may drift away").
+Cells: short = 10 Hz with N <= 3 (N = 2 or 3 for 0.2-0.4 s words); long = N > 3
+at 10, 30 or 90 Hz (one third each). The four scenarios S1, S2, S3, S4 in turn (S2-S4 share
+the cup/fruit/plate layout), so a quarter of the trials are S1. Trials are redrawn until the
+pattern shows in the samples: for G2-G4 at least one sample on each side of the switch (the
+arrival at, or the departure from, the target). Seeded: the same seed gives the same table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from famhri_rt.fusion import Candidate, FusionParams, method_names, resolve, run_method
+
+PATTERNS = ("G1", "G2", "G3", "G4")
+RATES = (10.0, 30.0, 90.0)
+F_PX_PER_RAD = 704.0 / np.deg2rad(55.0)
+CENTRE_PX = 703.5
+#: Paper, ablation table: method -> (short G1..G4, long G1..G4); None = "-".
+PAPER = {
+    "uniform": ([0.89, 0.73, 0.72, 0.21], [0.98, 0.94, 0.92, 0.13]),
+    "linear": ([0.92, 0.94, 0.88, 0.95], [0.98, 0.95, 0.77, 0.84]),
+    "optics": ([0.96, None, None, None], [0.98, 0.97, 0.95, 0.03]),
+    "last": ([0.93, 0.92, 0.58, 0.89], [0.94, 0.93, 0.35, 0.72]),
+    "no_optics": ([0.96, 0.94, 0.91, 0.98], [0.98, 0.97, 0.79, 0.93]),
+    "full": ([0.96, 0.94, 0.91, 0.98], [0.98, 0.97, 0.95, 0.93]),
+}
+NOISE = {
+    "paper": {"bias_mean": 1.45, "bias_sd": 0.40, "white": 0.35},
+    "jitter": {"bias_mean": 0.0, "bias_sd": 0.0, "white": 1.26},
+    "ring": {"bias_mean": 0.0, "bias_sd": 0.0, "white": 0.0, "ring": (1.58, 0.62)},
+}
+
+
+# --------------------------------------------------------------------------- scene
+@dataclass
+class Obj:
+    """An object on the table: category, centre (x, y) cm, radius cm, height cm, shape."""
+
+    category: str
+    xy: np.ndarray
+    radius: float
+    height: float
+    sphere: bool = False
+
+
+def layout_s1() -> list[Obj]:
+    """Nine pawns on a 3 x 3 grid, 15 cm apart."""
+    return [Obj("pawn", np.array([15.0 * i, 15.0 * j]), 1.5, 5.0) for j in (-1, 0, 1) for i in (-1, 0, 1)]
+
+
+def layout_s234(rng: np.random.Generator) -> list[Obj]:
+    """Two cups, two fruits, two plates at random non-overlapping places in 90 x 50 cm."""
+    kinds = [("cup", 3.0, 9.0, False)] * 2 + [("fruit", 2.75, 5.5, True)] * 2 + [("plate", 10.5, 2.0, False)] * 2
+    while True:
+        objs: list[Obj] = []
+        for cat, r, h, sph in kinds:
+            for _ in range(200):
+                xy = rng.uniform([-45 + r, -25 + r], [45 - r, 25 - r])
+                if all(np.linalg.norm(xy - o.xy) >= r + o.radius + 3.0 for o in objs):
+                    objs.append(Obj(cat, xy, r, h, sph))
+                    break
+        if len(objs) == len(kinds):
+            return objs
+
+
+@dataclass
+class Camera:
+    """Equidistant fisheye at ``eye`` (cm) with rotation ``R`` (world -> camera, OpenCV axes)."""
+
+    eye: np.ndarray
+    R: np.ndarray
+
+    def project(self, pts: np.ndarray) -> np.ndarray:
+        """(K, 3) world cm -> (K, 2) px."""
+        pc = (np.atleast_2d(pts) - self.eye) @ self.R.T
+        rho = np.hypot(pc[:, 0], pc[:, 1])
+        theta = np.arctan2(rho, pc[:, 2])
+        s = np.where(rho > 1e-12, F_PX_PER_RAD * theta / np.maximum(rho, 1e-12), F_PX_PER_RAD / pc[:, 2])
+        return np.stack([CENTRE_PX + s * pc[:, 0], CENTRE_PX + s * pc[:, 1]], axis=1)
+
+    def scale(self, p: np.ndarray) -> float:
+        """Image scale (px/cm) for displacements across the line of sight at world point p."""
+        return F_PX_PER_RAD / float(np.linalg.norm(p - self.eye))
+
+
+def random_camera(rng: np.random.Generator, centre: np.ndarray) -> tuple[Camera, float]:
+    """Viewer 50-100 cm from ``centre``, looking down 35-65 deg; returns the camera and that distance."""
+    d = rng.uniform(50.0, 100.0)
+    dep = np.deg2rad(rng.uniform(35.0, 65.0))
+    az = np.deg2rad(rng.uniform(-15.0, 15.0))
+    eye = centre + d * np.array([np.sin(az) * np.cos(dep), -np.cos(az) * np.cos(dep), np.sin(dep)])
+    aim = centre + rng.normal(0.0, 0.05 * d, 3) * np.array([1.0, 1.0, 0.0])
+    z = aim - eye
+    z /= np.linalg.norm(z)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    roll = np.deg2rad(rng.uniform(-5.0, 5.0))
+    x, y = np.cos(roll) * x + np.sin(roll) * y, -np.sin(roll) * x + np.cos(roll) * y
+    return Camera(eye, np.stack([x, y, z])), d
+
+
+def silhouette(obj: Obj, cam: Camera) -> np.ndarray:
+    """Projected outline points of an object (cylinder or sphere), (K, 2) px."""
+    a = np.linspace(0, 2 * np.pi, 24, endpoint=False)
+    if obj.sphere:
+        lat = np.linspace(-np.pi / 2, np.pi / 2, 9)
+        pts = [
+            [obj.xy[0] + obj.radius * np.cos(t) * np.cos(b), obj.xy[1] + obj.radius * np.cos(t) * np.sin(b),
+             obj.radius + obj.radius * np.sin(t)]
+            for t in lat for b in a
+        ]
+    else:
+        pts = [[obj.xy[0] + obj.radius * np.cos(b), obj.xy[1] + obj.radius * np.sin(b), z]
+               for z in (0.0, obj.height) for b in a]
+    return cam.project(np.array(pts))
+
+
+def to_candidate(i: int, obj: Obj, cam: Camera) -> Candidate:
+    """Box and convex-hull mask of the projected object."""
+    uv = silhouette(obj, cam)
+    hull = cv2.convexHull(uv.astype(np.float32)).reshape(-1, 2).astype(float)
+    box = (float(uv[:, 0].min()), float(uv[:, 1].min()), float(uv[:, 0].max()), float(uv[:, 1].max()))
+    return Candidate(id=f"{obj.category}_{i}", box=box, mask=hull)
+
+
+def look_point(obj: Obj, rng: np.random.Generator) -> np.ndarray:
+    """Where on the object a fixation lands (world cm)."""
+    frac = 0.35 if obj.category == "plate" else 0.30
+    r = obj.radius * frac * np.sqrt(rng.uniform())
+    b = rng.uniform(0, 2 * np.pi)
+    z = obj.height if obj.category == "plate" else obj.height * (0.5 + rng.uniform(-0.25, 0.25))
+    return np.array([obj.xy[0] + r * np.cos(b), obj.xy[1] + r * np.sin(b), z])
+
+
+# --------------------------------------------------------------------------- gaze process
+@dataclass
+class Leg:
+    """A piece of the gaze path: a fixation at ``p0`` or a movement ``p0 -> p1`` over [t0, t1] (s, px)."""
+
+    kind: str  # "fix", "sac" (minimum jerk) or "lin" (constant speed)
+    t0: float
+    t1: float
+    p0: np.ndarray
+    p1: np.ndarray | None = None
+
+
+def saccade_duration(p0: np.ndarray, p1: np.ndarray) -> float:
+    """Main sequence: 21 ms + 2.2 ms per degree of amplitude (s)."""
+    amp_deg = np.rad2deg(float(np.linalg.norm(p1 - p0)) / F_PX_PER_RAD)
+    return (21.0 + 2.2 * amp_deg) / 1000.0
+
+
+def other_point(rng: np.random.Generator, objs: list[Obj], target: int, cam: Camera) -> np.ndarray:
+    """Where a sweep comes from or goes to (px): another object half of the time, else a table point
+    15-40 cm from the target."""
+    others = [o for i, o in enumerate(objs) if i != target]
+    if rng.uniform() < 0.5:
+        return cam.project(look_point(others[rng.integers(len(others))], rng))[0]
+    for _ in range(100):
+        ang = rng.uniform(0, 2 * np.pi)
+        xy = objs[target].xy + rng.uniform(15.0, 40.0) * np.array([np.cos(ang), np.sin(ang)])
+        if abs(xy[0]) <= 55 and abs(xy[1]) <= 35:
+            break
+    return cam.project(np.array([xy[0], xy[1], 0.0]))[0]
+
+
+def sweep_legs(rng, a: np.ndarray, b: np.ndarray, t_start: float, t_cover_end: float, k: float,
+               smooth: bool, towards_end: bool) -> tuple[list[Leg], float]:
+    """Legs of a sweep from a to b (px). With ``towards_end`` the sweep ends (arrives at b) at
+    ``t_cover_end`` and starts before ``t_start``; otherwise it starts at ``t_start`` and lasts
+    past ``t_cover_end``. Returns the legs and the time of the last leg's end."""
+    span = t_cover_end - t_start
+    dist = float(np.linalg.norm(b - a))
+    if smooth:
+        dur = rng.uniform(1.0, 1.5) * max(span, 0.05)
+        t0 = t_cover_end - dur if towards_end else t_start
+        return [Leg("lin", t0, t0 + dur, a, b)], t0 + dur
+    for n in range(1, 8):
+        fr = np.arange(1, n + 1) / n
+        normal = np.array([-(b - a)[1], (b - a)[0]]) / max(dist, 1e-9)
+        pts = [a] + [a + f * (b - a) + (rng.normal(0.0, 2.0 * k) * normal if f < 1 else 0) for f in fr]
+        sacs = [saccade_duration(pts[i], pts[i + 1]) for i in range(n)]
+        pauses = rng.uniform(0.08, 0.20, n)
+        total = sum(sacs) + pauses[1:].sum() if towards_end else sum(sacs) + pauses.sum()
+        if total >= span or n == 7:
+            break
+    legs: list[Leg] = []
+    if towards_end:  # lay out backwards from the arrival
+        t = t_cover_end
+        for i in reversed(range(n)):
+            legs.insert(0, Leg("sac", t - sacs[i], t, pts[i], pts[i + 1]))
+            t -= sacs[i]
+            if i > 0:
+                legs.insert(0, Leg("fix", t - pauses[i], t, pts[i]))
+                t -= pauses[i]
+        legs.insert(0, Leg("fix", -10.0, t, pts[0]))
+        return legs, t_cover_end
+    t = t_start
+    for i in range(n):
+        legs.append(Leg("sac", t, t + sacs[i], pts[i], pts[i + 1]))
+        t += sacs[i]
+        legs.append(Leg("fix", t, t + pauses[i], pts[i + 1]))
+        t += pauses[i]
+    return legs, t
+
+
+def arrive_legs(rng, a: np.ndarray, goal: np.ndarray, t0: float, gain: tuple[float, float],
+                corrective: bool) -> tuple[list[Leg], np.ndarray]:
+    """A primary saccade from a towards goal starting at t0 (undershoot/scatter), plus a corrective
+    saccade after 100-200 ms when the landing error exceeds 1 deg. Returns legs (the last one a
+    fixation to +10 s) and the final landing point."""
+    amp = goal - a
+    land = a + amp * rng.normal(*gain) + rng.normal(0.0, 0.04 * np.linalg.norm(amp), 2)
+    d = saccade_duration(a, land)
+    legs = [Leg("sac", t0, t0 + d, a, land)]
+    t = t0 + d
+    if corrective and np.linalg.norm(land - goal) > np.deg2rad(1.0) * F_PX_PER_RAD:
+        lat = rng.uniform(0.10, 0.20)
+        legs.append(Leg("fix", t, t + lat, land))
+        t += lat
+        fin = goal + rng.normal(0.0, 0.02 * np.linalg.norm(amp), 2)
+        d2 = saccade_duration(land, fin)
+        legs.append(Leg("sac", t, t + d2, land, fin))
+        t += d2
+        land = fin
+    legs.append(Leg("fix", t, 10.0, land))
+    return legs, land
+
+
+def plan(rng, pattern: str, T: float, tgt: np.ndarray, other: np.ndarray, k: float, smooth: bool
+         ) -> tuple[list[Leg], tuple[float, np.ndarray] | None, float | None]:
+    """Gaze legs of one pattern over the window [0, T); G4 also returns (t_arrival, drift px/s);
+    last, the time of the pattern's switch (arrival at or departure from the target), None for G1."""
+    if pattern == "G1":
+        return [Leg("fix", -10.0, 10.0, tgt)], None, None
+    if pattern == "G2":
+        t_a = rng.uniform(0.25, 0.6) * T
+        sweep, _ = sweep_legs(rng, other, tgt, 0.0, t_a, k, smooth, towards_end=True)
+        last = sweep[-1]
+        pre, land_from = sweep[:-1], last.p0
+        if smooth:
+            return sweep + [Leg("fix", last.t1, 10.0, tgt)], None, last.t1
+        arr, _ = arrive_legs(rng, land_from, tgt, last.t0, (0.93, 0.05), corrective=True)
+        return pre + arr, None, arr[0].t1
+    if pattern == "G3":
+        t_l = rng.uniform(0.4, 0.75) * T
+        sweep, t_end = sweep_legs(rng, tgt, other, t_l, T, k, smooth, towards_end=False)
+        rest = Leg("fix", t_end, 10.0, sweep[-1].p1 if smooth else sweep[-1].p0)
+        return [Leg("fix", -10.0, t_l, tgt)] + sweep + [rest], None, t_l + 0.02
+    t_a = rng.uniform(0.55, 0.9) * T
+    sweep, _ = sweep_legs(rng, other, tgt, 0.0, t_a, k, smooth, towards_end=True)
+    last = sweep[-1]
+    direction = (last.p1 - last.p0) / max(float(np.linalg.norm(last.p1 - last.p0)), 1e-9)
+    drift = direction * rng.uniform(0.0, 20.0) * k
+    if smooth:
+        return sweep + [Leg("fix", last.t1, 10.0, tgt)], (last.t1, drift), last.t1
+    arr, _ = arrive_legs(rng, last.p0, tgt, last.t0, (1.0, 0.1), corrective=False)
+    return sweep[:-1] + arr, (arr[-1].t0, drift), arr[-1].t0
+
+
+def fixational_noise(rng, times: np.ndarray, k: float) -> np.ndarray:
+    """Drift (diffusion 0.01 cm^2/s) + microsaccades (1.5/s, median 0.3 deg) at ``times`` (px)."""
+    if times.size == 0:
+        return np.zeros((0, 2))
+    t0 = times[0] - 0.3
+    dt = np.diff(np.concatenate([[t0], times]))
+    drift = np.cumsum(rng.normal(0.0, np.sqrt(2 * 0.01 * dt)[:, None] * k, (times.size, 2)), axis=0)
+    n_ms = rng.poisson(1.5 * (times[-1] - t0))
+    ms_t = rng.uniform(t0, times[-1], n_ms)
+    amp = np.deg2rad(rng.lognormal(np.log(0.3), 0.5, n_ms)) * F_PX_PER_RAD
+    ang = rng.uniform(0, 2 * np.pi, n_ms)
+    steps = np.stack([amp * np.cos(ang), amp * np.sin(ang)], axis=1)
+    ms = np.array([steps[ms_t <= t].sum(axis=0) for t in times]) if n_ms else np.zeros((times.size, 2))
+    return drift + ms
+
+
+def sample(rng, legs: list[Leg], times: np.ndarray, k: float, tail) -> np.ndarray:
+    """Noise-free eye position (plus fixational movements) at the sample times (px)."""
+    out = np.zeros((times.size, 2))
+    for leg in legs:
+        sel = (times >= leg.t0) & (times < leg.t1)
+        if not sel.any():
+            continue
+        t = times[sel]
+        if leg.kind == "fix":
+            out[sel] = leg.p0 + fixational_noise(rng, t, k)
+        else:
+            s = (t - leg.t0) / (leg.t1 - leg.t0)
+            if leg.kind == "sac":
+                s = 10 * s**3 - 15 * s**4 + 6 * s**5
+            out[sel] = leg.p0 + s[:, None] * (leg.p1 - leg.p0)
+    if tail is not None:
+        t_arr, drift = tail
+        after = times > t_arr
+        out[after] += (times[after] - t_arr)[:, None] * drift
+    return out
+
+
+@dataclass
+class Trial:
+    """One word window: gaze (N, 2) px, candidates, target index, scale, and the point looked at."""
+
+    gaze: np.ndarray
+    candidates: list[Candidate]
+    target: int
+    px_per_cm: float
+    rate: float
+    look_px: np.ndarray
+    k: float
+
+
+def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, noise: dict,
+               smooth: bool) -> Trial:
+    """Draw one trial of a cell (scene "S1" or "S234")."""
+    while True:
+        rate = 10.0 if short else RATES[rng.integers(3)]
+        T = rng.uniform(0.2, 0.6)
+        times = rng.uniform(0, 1 / rate) + np.arange(0, int(T * rate) + 2) / rate
+        times = times[times < T]
+        if (times.size <= 3) == short and times.size >= 1:
+            break
+    objs = layout_s1() if scene == "S1" else layout_s234(rng)
+    centre = np.mean([o.xy for o in objs], axis=0)
+    cam, dist = random_camera(rng, np.array([centre[0], centre[1], 0.0]))
+    target_obj = int(rng.integers(len(objs)))
+    cat = objs[target_obj].category
+    cand_objs = [i for i, o in enumerate(objs) if o.category == cat]
+    look = look_point(objs[target_obj], rng)
+    k = cam.scale(look)
+    tgt = cam.project(look)[0]
+    other = other_point(rng, objs, target_obj, cam)
+    for _ in range(100):  # redraw until the pattern shows in the samples (see the module docstring)
+        legs, tail, t_switch = plan(rng, pattern, T, tgt, other, k, smooth)
+        if t_switch is None or (times.min() < t_switch <= times.max()):
+            break
+    eye = sample(rng, legs, times, k, tail)
+    mag = abs(rng.normal(noise["bias_mean"], noise["bias_sd"])) if noise["bias_mean"] else 0.0
+    ang = rng.uniform(0, 2 * np.pi)
+    bias = mag * np.array([np.cos(ang), np.sin(ang)]) * k
+    gaze = eye + bias + rng.normal(0.0, noise["white"] * k, eye.shape)
+    if "ring" in noise:  # per-sample error of magnitude N(mean, sd) cm in a random direction
+        mag = np.abs(rng.normal(*noise["ring"], eye.shape[0])) * k
+        ang = rng.uniform(0, 2 * np.pi, eye.shape[0])
+        gaze = gaze + np.stack([mag * np.cos(ang), mag * np.sin(ang)], axis=1)
+    cands = [to_candidate(i, objs[i], cam) for i in cand_objs]
+    return Trial(gaze, cands, cand_objs.index(target_obj), F_PX_PER_RAD / dist, rate, tgt, k)
+
+
+# --------------------------------------------------------------------------- evaluation
+def run_cells(trials: int, seed: int, noise: dict, smooth: bool, params: FusionParams,
+              scenes: tuple[str, ...]) -> tuple[dict, dict, list[float]]:
+    """Correct rates and answer rates per method and cell; also fixation errors (cm) of G1 samples."""
+    methods = method_names()
+    correct = {m: {w: [0] * 4 for w in ("short", "long")} for m in methods}
+    answered = {m: {w: [0] * 4 for w in ("short", "long")} for m in methods}
+    errors: list[float] = []
+    for wi, window in enumerate(("short", "long")):
+        for pi, pattern in enumerate(PATTERNS):
+            rng = np.random.default_rng([seed, wi, pi])
+            for t in range(trials):
+                tr = make_trial(rng, scenes[t % len(scenes)], pattern, window == "short", noise, smooth)
+                if pattern == "G1":
+                    errors.extend((np.linalg.norm(tr.gaze - tr.look_px, axis=1) / tr.k).tolist())
+                p = params.with_scale(tr.px_per_cm)
+                for m in methods:
+                    res = run_method(m, tr.gaze, tr.candidates, p)
+                    answered[m][window][pi] += res.index is not None
+                    correct[m][window][pi] += res.index == tr.target
+    rates = {m: {w: [c / trials if answered[m][w][i] >= trials / 2 else None for i, c in enumerate(v)]
+                 for w, v in cw.items()} for m, cw in correct.items()}
+    cover = {m: {w: [a / trials for a in v] for w, v in aw.items()} for m, aw in answered.items()}
+    return rates, cover, errors
+
+
+def speed(seed: int, params: FusionParams, repeats: int = 200) -> dict[int, float]:
+    """Median time (ms) of filter + decision (:func:`resolve`, method full) for N = 1..30."""
+    rng = np.random.default_rng(seed)
+    out = {}
+    for n in (1, 2, 3, 5, 10, 20, 30):
+        cases = []
+        for _ in range(20):
+            tr = make_trial(rng, "S1", PATTERNS[rng.integers(4)], False, NOISE["paper"], False)
+            g = np.resize(tr.gaze, (n, 2)) + rng.normal(0, 1.0, (n, 2))
+            cases.append((g, tr.candidates, params.with_scale(tr.px_per_cm)))
+        times = []
+        for r in range(repeats):
+            g, c, p = cases[r % len(cases)]
+            t0 = time.perf_counter()
+            resolve(g, c, "full", p)
+            times.append(time.perf_counter() - t0)
+        out[n] = 1e3 * float(np.median(times))
+    return out
+
+
+def fmt(v: float | None) -> str:
+    return "   - " if v is None else f"{v:5.2f}"
+
+
+def print_table(rates: dict, cover: dict) -> None:
+    """Paper-style table, ours beside the paper's."""
+    head = "method     | short G1 G2 G3 G4          | long G1 G2 G3 G4"
+    print(head)
+    print("-" * len(head))
+    for m in method_names():
+        for label, src in (("ours", rates[m]), ("paper", dict(zip(("short", "long"), PAPER[m])))):
+            row = " ".join(fmt(v) for v in src["short"]) + " | " + " ".join(fmt(v) for v in src["long"])
+            print(f"{m if label == 'ours' else '':10s} {label:5s} {row}")
+    print("answer rate of optics: short", " ".join(f"{v:.2f}" for v in cover["optics"]["short"]),
+          "| long", " ".join(f"{v:.2f}" for v in cover["optics"]["long"]))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--trials", type=int, default=500, help="trials per cell (default 500)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", action="store_true", help='print {"method": {"short": [...], "long": [...]}}')
+    ap.add_argument("--noise", choices=sorted(NOISE), default="paper")
+    ap.add_argument("--sweep", choices=("saccadic", "smooth"), default="saccadic")
+    ap.add_argument("--scene", choices=("all", "S1", "S234"), default="all",
+                    help="all: the paper's four scenarios in turn (S1, then S2-S4 with the cup/fruit/plate layout)")
+    ap.add_argument("--segment-choice", choices=("longest", "latest"), default="longest")
+    ap.add_argument("--no-speed", action="store_true", help="skip the timing run")
+    args = ap.parse_args(argv)
+    params = FusionParams(segment_choice=args.segment_choice)
+    scenes = ("S1", "S234", "S234", "S234") if args.scene == "all" else (args.scene,)
+    rates, cover, errors = run_cells(args.trials, args.seed, NOISE[args.noise], args.sweep == "smooth", params,
+                                     scenes)
+    if args.json:
+        print(json.dumps(rates))
+        if not args.no_speed:
+            sp = speed(args.seed, params)
+            print("median filter+decision time (full): " + ", ".join(f"N={n}: {t:.3f} ms" for n, t in sp.items()),
+                  file=sys.stderr)
+        return 0
+    print(f"gaze filter ablation: {args.trials} trials per cell, seed {args.seed}, noise {args.noise}, "
+          f"sweep {args.sweep}, scenes {'S1-S4' if args.scene == 'all' else args.scene}")
+    e = np.asarray(errors)
+    print(f"fixation sample error (G1): mean {e.mean():.2f} cm, sd {e.std():.2f} cm (paper 1.58 +- 0.62)")
+    print_table(rates, cover)
+    if not args.no_speed:
+        sp = speed(args.seed, params)
+        print("median filter+decision time (full): " + ", ".join(f"N={n}: {t:.3f} ms" for n, t in sp.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
