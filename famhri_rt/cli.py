@@ -16,6 +16,7 @@ from collections.abc import Sequence
 COMMAND_MODULES: tuple[str, ...] = (
     "famhri_rt.commands.demo",
     "famhri_rt.commands.lint",
+    "famhri_rt.commands.fuse",
     "famhri_rt.commands.gaze",
 )
 
