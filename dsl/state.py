@@ -7,9 +7,10 @@ frame; ``None`` when unknown, e.g. without a scene) and where every object is.
 :func:`apply` is the table's "ends with" column; the skills follow the same
 table when they turn steps into motion.
 
-Heights (m, base z): an object is grasped at the centre of its shape, so a held
-object's bottom hangs ``size_z / 2`` below the TCP; the fingertips reach
-``finger_below_tcp`` below it. Travel happens at the clearance height
+Heights (m, base z): an object is grasped at the centre of its shape, except a
+pourable one (a cup), grasped ``grasp_below_top`` below its rim so that it can
+tilt; a held object's bottom hangs :func:`hang` below the TCP, and the
+fingertips reach ``finger_below_tcp`` below it. Travel happens at the clearance height
 :func:`clearance_tcp_z`: the lowest point of fingers and held object stays
 ``margin`` above the tallest other object.
 """
@@ -33,6 +34,7 @@ class Geometry:
 
     margin: float = 0.05
     finger_below_tcp: float = 0.01
+    grasp_below_top: float = 0.02
 
 
 @dataclass(frozen=True)
@@ -109,6 +111,19 @@ def half_height(scene: Scene, object_id: str) -> float:
     return o.size[2] / 2.0 if o is not None else 0.0
 
 
+def grasp_offset(scene: Scene, object_id: str, geo: Geometry) -> float:
+    """Height (m) of the grasp point above the object's centre: 0, or for a pourable object ``size_z / 2 - grasp_below_top``."""
+    o = scene.object(object_id)
+    if o is None or not o.pourable:
+        return 0.0
+    return max(0.0, o.size[2] / 2.0 - geo.grasp_below_top)
+
+
+def hang(scene: Scene, object_id: str, geo: Geometry) -> float:
+    """Drop (m) from the TCP to the bottom of the held object."""
+    return half_height(scene, object_id) + grasp_offset(scene, object_id, geo)
+
+
 def top_of(state: PlanState, scene: Scene, object_id: str) -> float:
     """Current top height (m) of an object (it may have been moved by the plan)."""
     return state.objects[object_id].center[2] + half_height(scene, object_id)
@@ -134,13 +149,13 @@ def tallest_top(state: PlanState, scene: Scene, exclude: str | None = None) -> f
 
 def clearance_tcp_z(state: PlanState, scene: Scene, geo: Geometry, holding: str | None) -> float:
     """TCP height (m) at which fingers and the held object clear the tallest other object by ``margin``."""
-    drop = max(geo.finger_below_tcp, half_height(scene, holding) if holding else 0.0)
+    drop = max(geo.finger_below_tcp, hang(scene, holding, geo) if holding else 0.0)
     return tallest_top(state, scene, exclude=holding) + geo.margin + drop
 
 
 def lowest_point(tcp_z: float, scene: Scene, geo: Geometry, holding: str | None) -> float:
     """Lowest point (m) of fingers and held object with the TCP at ``tcp_z``."""
-    drop = max(geo.finger_below_tcp, half_height(scene, holding) if holding else 0.0)
+    drop = max(geo.finger_below_tcp, hang(scene, holding, geo) if holding else 0.0)
     return tcp_z - drop
 
 
@@ -168,11 +183,11 @@ def target_xy(state: PlanState, r: Resolved | None) -> tuple[float, float] | Non
     return r.xy
 
 
-def _carry(state: PlanState, objects: dict[str, ObjectPose], tcp: Vec3 | None) -> dict[str, ObjectPose]:
-    """Move the held object with the TCP (grasped at its centre)."""
-    if state.holding is not None and tcp is not None and state.holding in objects:
+def _carry(state: PlanState, objects: dict[str, ObjectPose], tcp: Vec3 | None, scene: Scene | None, geo: Geometry) -> dict[str, ObjectPose]:
+    """Move the held object with the TCP (its grasp point at the TCP)."""
+    if state.holding is not None and tcp is not None and state.holding in objects and scene is not None:
         objects = dict(objects)
-        objects[state.holding] = ObjectPose(tcp, "gripper")
+        objects[state.holding] = ObjectPose((tcp[0], tcp[1], tcp[2] - grasp_offset(scene, state.holding, geo)), "gripper")
     return objects
 
 
@@ -205,12 +220,15 @@ def apply(step: object, i: int, s: PlanState, targets: dict[str, Resolved], scen
             s2 = replace(s, gripper="closed", holding=s.picked, placed=False, picked=None, picked_at=None)
             if known and s.picked in s.objects:
                 tcp = (s.tcp[0], s.tcp[1], clearance_tcp_z(s2, scene, geo, s.picked))  # type: ignore[index,arg-type]
-                s2 = replace(s2, tcp=tcp, objects=_carry(s2, s.objects, tcp))
+                s2 = replace(s2, tcp=tcp, objects=_carry(s2, s.objects, tcp, scene, geo))
             return s2
         return replace(s, gripper="closed", picked=None, picked_at=None)
     if isinstance(step, Pick):
         oid = held_name(step.target, targets.get("target"))
-        tcp = s.objects[oid].center if absolute and oid in s.objects else None
+        tcp = None
+        if absolute and oid in s.objects:
+            c = s.objects[oid].center
+            tcp = (c[0], c[1], c[2] + grasp_offset(scene, oid, geo))  # type: ignore[arg-type]
         return replace(s, picked=oid, picked_at=i, pick_without_put=i, tcp=tcp)
     if isinstance(step, Put):
         xy = target_xy(s, targets.get("target"))
@@ -225,10 +243,10 @@ def apply(step: object, i: int, s: PlanState, targets: dict[str, Resolved], scen
         center = (xy[0], xy[1], base + half_height(scene, s.holding))  # type: ignore[arg-type]
         objects = dict(s.objects)
         objects[s.holding] = ObjectPose(center, support)
-        return replace(s2, tcp=center, objects=objects)
+        return replace(s2, tcp=(center[0], center[1], center[2] + grasp_offset(scene, s.holding, geo)), objects=objects)  # type: ignore[arg-type]
     if isinstance(step, Pour):
         tcp = hover(target_xy(s, targets.get("target")), s.holding, s)
-        return replace(s, placed=False, tcp=tcp, objects=_carry(s, s.objects, tcp))
+        return replace(s, placed=False, tcp=tcp, objects=_carry(s, s.objects, tcp, scene, geo))
     if isinstance(step, Swap):
         ra, rb = targets.get("a"), targets.get("b")
         s2 = replace(s, gripper="open", holding=None, placed=False, picked=None, opened_once=True)
@@ -243,13 +261,13 @@ def apply(step: object, i: int, s: PlanState, targets: dict[str, Resolved], scen
         return replace(s2, tcp=None)
     if isinstance(step, MoveTo):
         tcp = hover(target_xy(s, targets.get("target")), s.holding, s)
-        return replace(s, placed=False, picked=None, tcp=tcp, objects=_carry(s, s.objects, tcp))
+        return replace(s, placed=False, picked=None, tcp=tcp, objects=_carry(s, s.objects, tcp, scene, geo))
     if isinstance(step, Move):
         d = step.offset.base_vector()
         moved = any(abs(x) > 1e-12 for x in d)
         if s.tcp is None:  # where the TCP is is unknown, but a zero offset still leaves everything as it was
             return replace(s, placed=s.placed and not moved, picked=s.picked if not moved else None)
         tcp = (s.tcp[0] + d[0], s.tcp[1] + d[1], s.tcp[2] + d[2])
-        return replace(s, placed=s.placed and not moved, picked=s.picked if not moved else None, tcp=tcp, objects=_carry(s, s.objects, tcp))
+        return replace(s, placed=s.placed and not moved, picked=s.picked if not moved else None, tcp=tcp, objects=_carry(s, s.objects, tcp, scene, geo))
     assert isinstance(step, Rotate)
     return s

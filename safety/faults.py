@@ -43,6 +43,12 @@ FLT510_DEADLINE_HARD = "FLT510"
 FLT511_QP_FAILED = "FLT511"
 FLT512_NON_FINITE = "FLT512"
 FLT513_TRAJECTORY_GENERATION = "FLT513"
+FLT514_UNPLANNED_CONTACT = "FLT514"
+FLT515_SEGMENT_TIMEOUT = "FLT515"
+FLT516_GRASP_MISSED = "FLT516"
+FLT517_STEP_NOT_EXECUTABLE = "FLT517"
+FLT518_SWEPT_COLLISION = "FLT518"
+FLT519_SEGMENT_UNREACHABLE = "FLT519"
 
 FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT501_JOINT_POSITION, _E, "commanded joint position outside the Panda's range"),
@@ -58,6 +64,12 @@ FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT511_QP_FAILED, _E, "the diff-IK QP was infeasible or failed"),
     FaultInfo(FLT512_NON_FINITE, _C, "non-finite value in the joint command"),
     FaultInfo(FLT513_TRAJECTORY_GENERATION, _E, "Ruckig failed to generate the reference or the filter"),
+    FaultInfo(FLT514_UNPLANNED_CONTACT, _E, "a robot link or the held object touched something it may not"),
+    FaultInfo(FLT515_SEGMENT_TIMEOUT, _E, "a motion segment did not finish in its time"),
+    FaultInfo(FLT516_GRASP_MISSED, _E, "the fingers closed on nothing: the grasp missed"),
+    FaultInfo(FLT517_STEP_NOT_EXECUTABLE, _E, "a step could not be turned into motion (target gone, no free spot)"),
+    FaultInfo(FLT518_SWEPT_COLLISION, _E, "refused before moving: the exact meshes would collide along the segment"),
+    FaultInfo(FLT519_SEGMENT_UNREACHABLE, _E, "refused before moving: the segment's end pose has no IK solution within the limits"),
 )
 
 _BY_CODE = {f.code: f for f in FAULTS}

@@ -110,6 +110,7 @@ class DistanceField:
         pc = self.poser.pose()
         self._caps = [_capsule_object(pc, i) for i in range(len(pc.names))]
         self._len2 = np.maximum(np.einsum("ij,ij->i", pc.b - pc.a, pc.b - pc.a), 1e-18)
+        self._above_table = np.array([n not in ON_TABLE for n in pc.names])
 
     def witnesses(self, obstacles: list[Obstacle], gripper_width: float = 0.08,
                   exclude: frozenset[str] = frozenset()) -> list[Witness]:
@@ -128,19 +129,26 @@ class DistanceField:
             return self._caps[i]
 
         low = np.minimum(pc.a[:, 2], pc.b[:, 2]) - pc.radius
+        objs = [ob for ob in obstacles if ob.id not in exclude and not ob.is_table]
+        if objs:
+            # distance from each obstacle's bounding-sphere centre to each capsule axis, all at once (n_obs, n_caps)
+            c = np.array([ob.centre for ob in objs])
+            r = np.array([ob.radius for ob in objs])
+            d_ab = pc.b - pc.a
+            t = np.clip(np.einsum("okj,kj->ok", c[:, None, :] - pc.a[None], d_ab) / self._len2, 0.0, 1.0)
+            foot = pc.a[None] + t[..., None] * d_ab[None]
+            gap = np.sqrt(np.einsum("okj,okj->ok", foot - c[:, None, :], foot - c[:, None, :])) - pc.radius[None] - r[:, None]
+            for o_idx, i in zip(*np.nonzero(gap < self.influence)):
+                ob = objs[o_idx]
+                d, p_r, p_o = _fcl_pair(cap(i), ob.obj)
+                if d < self.influence:
+                    out.append(Witness(pc.names[i], ob.id, d, p_r, p_o, _normal(d, p_r, p_o, pc.centre[i] - ob.centre),
+                                       pc.frame_ids[i], None))
         for ob in obstacles:
-            if ob.id in exclude:
+            if not ob.is_table or ob.id in exclude:
                 continue
-            if ob.is_table:
-                top = ob.centre[2] + 0.01
-                near = [i for i in range(len(pc.names)) if pc.names[i] not in ON_TABLE and low[i] - top < self.influence]
-            else:
-                # distance from the obstacle's bounding-sphere centre to each capsule axis
-                d_ab = pc.b - pc.a
-                t = np.clip(np.einsum("ij,ij->i", ob.centre - pc.a, d_ab) / self._len2, 0.0, 1.0)
-                axis_gap = np.linalg.norm(pc.a + t[:, None] * d_ab - ob.centre, axis=1)
-                near = np.flatnonzero(axis_gap - pc.radius - ob.radius < self.influence).tolist()
-            for i in near:
+            top = ob.centre[2] + 0.01
+            for i in np.flatnonzero((low - top < self.influence) & self._above_table).tolist():
                 d, p_r, p_o = _fcl_pair(cap(i), ob.obj)
                 if d < self.influence:
                     out.append(Witness(pc.names[i], ob.id, d, p_r, p_o, _normal(d, p_r, p_o, pc.centre[i] - ob.centre),

@@ -9,6 +9,14 @@ compiles), reduced to the 7 arm joints by locking both finger joints at 0 with
 - Jacobians are ``LOCAL_WORLD_ALIGNED``: ``[v; w] = J(q) dq`` is the linear
   velocity (m/s) of the frame origin and the angular velocity (rad/s), both in
   base-frame axes.
+
+One forward pass per configuration: :meth:`PandaKinematics.update` remembers
+the ``q`` it was last called with (its bytes) and returns at once when called
+again with the same values, and every query goes through it. A control tick
+updates at the commanded ``q`` several times (distances, diff-IK, monitors,
+and the next tick starts from the command the monitors checked), so only the
+first call of each new ``q`` costs a Pinocchio pass. Anything that writes
+``data`` with another configuration must call :meth:`invalidate`.
 """
 
 from __future__ import annotations
@@ -55,6 +63,7 @@ class PandaKinematics:
         self.tcp_id = self.model.getFrameId(TCP_FRAME)
         self.q_min = self.model.lowerPositionLimit.copy()
         self.q_max = self.model.upperPositionLimit.copy()
+        self._q_key: bytes | None = None
 
     @property
     def nq(self) -> int:
@@ -68,18 +77,31 @@ class PandaKinematics:
         return int(self.model.getFrameId(name))
 
     def update(self, q: np.ndarray) -> None:
-        """Compute all joint and frame placements and joint Jacobians at ``q`` (rad)."""
+        """Compute all joint and frame placements and joint Jacobians at ``q`` (rad).
+
+        A no-op when ``q`` has the same values as at the last update.
+        """
+        q = np.ascontiguousarray(q, dtype=float)
+        key = q.tobytes()
+        if key == self._q_key:
+            return
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)
+        self._q_key = key
+
+    def invalidate(self) -> None:
+        """Forget the last configuration (after writing ``data`` by other means)."""
+        self._q_key = None
 
     def tcp_pose(self, q: np.ndarray) -> pin.SE3:
-        """Pose of ``panda_hand_tcp`` in the base frame at ``q``."""
-        pin.framesForwardKinematics(self.model, self.data, q)
+        """Pose of ``panda_hand_tcp`` in the base frame at ``q`` (a copy)."""
+        self.update(q)
         return self.data.oMf[self.tcp_id].copy()
 
     def tcp_jacobian(self, q: np.ndarray) -> np.ndarray:
         """6x7 ``LOCAL_WORLD_ALIGNED`` Jacobian of the TCP at ``q``."""
-        return pin.computeFrameJacobian(self.model, self.data, q, self.tcp_id, LWA)
+        self.update(q)
+        return pin.getFrameJacobian(self.model, self.data, self.tcp_id, LWA)
 
     def tcp_pose_and_jacobian(self, q: np.ndarray) -> tuple[pin.SE3, np.ndarray]:
         """Both at once, sharing one forward pass (the per-tick call of the diff-IK).
@@ -89,6 +111,17 @@ class PandaKinematics:
         self.update(q)
         J = pin.getFrameJacobian(self.model, self.data, self.tcp_id, LWA)
         return self.data.oMf[self.tcp_id], J
+
+    def world_jacobian(self) -> np.ndarray:
+        """The 6x7 joint Jacobian in the ``WORLD`` convention after :meth:`update`.
+
+        Column ``j`` is the motion axis of joint ``j + 1`` as a spatial velocity
+        at the base origin: ``[o_j x z_j; z_j]`` for a revolute joint with axis
+        ``z_j`` through ``o_j``. A point ``p`` rigidly attached to the body of
+        joint ``j`` moves at ``dp/dt = sum_{i <= j} (v_i + w_i x p) dq_i``
+        (see :meth:`point_jacobian`).
+        """
+        return self.data.J
 
     def frame_pose(self, frame: int) -> pin.SE3:
         """Pose of a frame after :meth:`update` (no recomputation)."""
@@ -103,7 +136,10 @@ class PandaKinematics:
         J = pin.getFrameJacobian(self.model, self.data, frame, LWA)
         r = point - self.data.oMf[frame].translation
         Jv, Jw = J[:3], J[3:]
-        return Jv + np.cross(Jw.T, r).T
+        # (w x r) per column, written out (np.cross is slow on small arrays)
+        return np.vstack((Jv[0] + Jw[1] * r[2] - Jw[2] * r[1],
+                          Jv[1] + Jw[2] * r[0] - Jw[0] * r[2],
+                          Jv[2] + Jw[0] * r[1] - Jw[1] * r[0]))
 
     def manipulability(self, J: np.ndarray) -> float:
         """Yoshikawa's measure ``sqrt(det(J J^T))`` of a 6x7 Jacobian."""

@@ -87,7 +87,10 @@ class JointFilter:
         ip = self._ip
         ip.current_position, ip.current_velocity, ip.current_acceleration = s.q.tolist(), s.dq.tolist(), s.ddq.tolist()
         ip.target_velocity = target.tolist()
-        ip.target_acceleration = np.where(np.abs(target) >= vmax, 0.0, np.clip(a, -amax, amax)).tolist()
+        # reach the QP's velocity and stop accelerating there: a non-zero target acceleration (the step's
+        # finite difference, clipped) makes the filter overshoot every tick and, inside the QP's feedback
+        # loop, diverge
+        ip.target_acceleration = [0.0] * len(target)
         self.result = self._otg.update(ip, self._op)
         if int(self.result) < 0:
             return self.state

@@ -6,10 +6,9 @@
 - put: carry at clearance above the place point, lower the object until its
   bottom is ``place_gap`` above the support;
 - open_gripper: open; after a put, release and retreat to clearance;
-- pour: carry beside the target (``pour_offset`` from its centre, towards the
-  robot, the cup's bottom ``pour_lift`` above the target's top), tilt about
-  the horizontal axis that turns the cup's mouth towards the target, hold,
-  tilt back, and end above the target at clearance;
+- pour: carry the cup (held near its rim) above the target, high enough for
+  the tilted hand, tilt about the TCP's horizontal x axis, hold, tilt back, and
+  end above the target at clearance;
 - swap(a, b): a to a free spot, b to a's place, a to b's place;
 - move_to: hover above the target at clearance; move: a straight line by the
   offset; rotate: turn the gripper about the vertical by the angle.
@@ -28,7 +27,7 @@ import numpy as np
 from famhri_rt.dsl.primitives import CloseGripper, Move, MoveTo, OpenGripper, Pick, Plan, Pour, Put, Rotate, Swap
 from famhri_rt.dsl.resolve import Resolved, resolve
 from famhri_rt.dsl.scene import Scene
-from famhri_rt.dsl.state import ObjectPose, PlanState, clearance_tcp_z, half_height, target_xy, top_of
+from famhri_rt.dsl.state import ObjectPose, PlanState, clearance_tcp_z, grasp_offset, half_height, hang, target_xy, top_of
 
 from .config import SkillConfig
 from .free_spot import free_spot
@@ -101,7 +100,7 @@ def compile_step(plan: Plan, index: int, state: PlanState, scene: Scene, tcp_pos
     if isinstance(step, Pick):
         oid = _resolve(step.target, scene, True).object_id
         assert oid is not None
-        c = np.asarray(state.objects[oid].center)
+        c = np.asarray(state.objects[oid].center) + np.array([0.0, 0.0, grasp_offset(scene, oid, geo)])
         rot = down_with_yaw(_grasp_yaw(scene, oid, yaw_of(b.rot)))
         b.travel((c[0], c[1]), clearance_tcp_z(state, scene, geo, None), rot, None, frozenset({LIQUID}), "approach")
         b.move("descend", c, speed=cfg.descend_speed, approach=frozenset({oid}), contact_ok=frozenset({oid, LIQUID}), transit=True)
@@ -118,7 +117,7 @@ def compile_step(plan: Plan, index: int, state: PlanState, scene: Scene, tcp_pos
     elif isinstance(step, OpenGripper):
         if held is not None and state.placed:
             under = _support_chain(state, held)
-            b.gripper("release", cfg.open_width, 0.0, contact_ok=under | {LIQUID})
+            b.gripper("release", cfg.open_width, 0.0, approach=frozenset({held}), contact_ok=under | {LIQUID})
             after = replace(state, holding=None, placed=False)
             z = clearance_tcp_z(after, scene, geo, None)
             b.move("retreat", np.array([b.pos[0], b.pos[1], z]), speed=cfg.descend_speed, approach=frozenset({held}), contact_ok=under | {LIQUID}, transit=True)
@@ -154,27 +153,31 @@ def _put(b: _Builder, plan: Plan, index: int, state: PlanState, scene: Scene, ta
     else:
         base, support = scene.table_height, frozenset({TABLE})
     b.travel(xy, clearance_tcp_z(state, scene, geo, held), b.rot, held, frozenset({held, LIQUID}), "carry")
-    z = base + half_height(scene, held) + cfg.place_gap
+    z = base + hang(scene, held, geo) + cfg.place_gap
     b.move("place", np.array([xy[0], xy[1], z]), speed=cfg.descend_speed, holding=held, approach=support, contact_ok=support | {held, LIQUID})
 
 
 def _pour(b: _Builder, state: PlanState, scene: Scene, target: Resolved, cfg: SkillConfig) -> None:
+    """Carry the cup above the target, high enough that the tilted hand stays ``pour_lift`` above the target's top;
+    tilt ``pour_tilt`` about the TCP's horizontal x axis, across the fingers, so the cup turns with the hand
+    (held near its rim, its mouth stays over the target while the hand swings down by about
+    ``-cos(tilt) * hand_reach``), hold, tilt back, hover at clearance."""
     held = state.holding
     assert held is not None and target.object_id is not None
     geo = cfg.geometry
     t = np.asarray(state.objects[target.object_id].center)
-    toward_base = -t[:2] / max(np.linalg.norm(t[:2]), 1e-9)
-    spot = t[:2] + cfg.pour_offset * toward_base
+    radial = np.array([t[0], t[1], 0.0]) / max(float(np.hypot(t[0], t[1])), 1e-9)
+    spot = t[:2] - cfg.pour_offset * radial[:2]
     z_clear = clearance_tcp_z(state, scene, geo, held)
-    z_pour = max(top_of(state, scene, target.object_id) + cfg.pour_lift + half_height(scene, held), z_clear)
+    hand_drop = max(0.0, -np.cos(cfg.pour_tilt)) * cfg.hand_reach
+    z_pour = max(top_of(state, scene, target.object_id) + cfg.pour_lift + hand_drop, z_clear)
     ok = frozenset({held, LIQUID})
     b.travel((spot[0], spot[1]), z_clear, b.rot, held, ok, "carry")
     if abs(z_pour - b.pos[2]) > 1e-4:
         b.move("pour-height", np.array([spot[0], spot[1], z_pour]), holding=held, contact_ok=ok, transit=True)
-    d = np.array([-toward_base[0], -toward_base[1], 0.0])  # from the cup towards the target
-    axis = np.cross([0.0, 0.0, 1.0], d)
     upright = b.rot
-    b.move("tilt", b.pos, rot_axis(axis, cfg.pour_tilt) @ upright, holding=held, contact_ok=ok)
+    across = upright[:, 0]  # the TCP's x axis: horizontal, across the fingers' closing direction
+    b.move("tilt", b.pos, rot_axis(across, cfg.pour_tilt) @ upright, holding=held, contact_ok=ok)
     b.wait("pour", cfg.pour_hold, holding=held, contact_ok=ok)
     b.move("tilt-back", b.pos, upright, holding=held, contact_ok=ok)
     b.move("hover", np.array([t[0], t[1], z_clear]), holding=held, contact_ok=ok, transit=True)

@@ -1,0 +1,54 @@
+"""Settings of the executor (SI units: m, s, rad, N)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from famhri_rt.ik.config import DiffIKConfig
+from famhri_rt.ik.dampers import DamperParams
+from famhri_rt.motion.limits import MotionLimits
+from famhri_rt.skills.config import SkillConfig
+
+
+@dataclass(frozen=True)
+class ExecutorConfig:
+    """How the loop runs and when it stops.
+
+    - ``motion``: Cartesian limits of the reference (default 0.25 m/s);
+    - ``influence`` (m): proxy distances below it become damper rows;
+      ``min_distance`` (m): a proxy closer than this is a fault (FLT507);
+    - ``speed_factor``: the commanded TCP speed may exceed ``motion.v_max`` by
+      this factor (feedback on top of the reference) before FLT505;
+    - ``workspace_margin`` (m): how far outside the scene's workspace the TCP may go;
+    - ``position_tolerance`` (m), ``rotation_tolerance`` (rad): a move segment
+      ends when the reference is done and the commanded TCP is this close;
+    - ``gripper_settle`` (s): the fingers count as stopped after this long
+      below ``gripper_still`` (m/s of width change); ``gripper_timeout`` (s);
+    - ``segment_slack`` (s): extra time a move may take over its planned duration;
+    - ``scene_period``, ``contact_period`` (ticks): perception and contact rates;
+    - ``paced``: run on the wall clock (else simulated time, as fast as possible);
+      ``max_consecutive_misses`` and ``hard_bound`` (s) are the paced deadline rule;
+    - ``settle_time`` (s): hold still at the end before judging the outcome.
+    """
+
+    dt: float = 0.001
+    motion: MotionLimits = field(default_factory=MotionLimits)
+    diffik: DiffIKConfig = field(default_factory=lambda: DiffIKConfig(dampers=DamperParams(d_influence=0.10, d_safe=0.005, xi=0.5)))
+    skills: SkillConfig = field(default_factory=SkillConfig)
+    influence: float = 0.10
+    min_distance: float = 0.002
+    speed_factor: float = 1.5
+    workspace_margin: float = 0.05
+    position_tolerance: float = 1e-3
+    rotation_tolerance: float = 0.01
+    gripper_settle: float = 0.15
+    gripper_still: float = 0.005
+    gripper_timeout: float = 3.0
+    segment_slack: float = 3.0
+    scene_period: int = 50
+    contact_period: int = 5
+    contact_force: float = 1.0
+    paced: bool = False
+    max_consecutive_misses: int = 20
+    hard_bound: float = 0.005
+    settle_time: float = 0.5

@@ -1,0 +1,104 @@
+"""One control tick: reference -> distances -> diff-IK -> jerk filter -> monitors.
+
+The controller works on the *commanded* joint state ``(q, dq, ddq)`` (as
+franky seeds Ruckig from the commanded state): the reference is sampled at
+the current tick, proxy distances are computed at the commanded ``q`` and
+become velocity-damper rows, the QP returns ``dq``, the jerk filter turns it
+into the next commanded state, and the monitors check that state against the
+Panda table, the Cartesian speed limit, the workspace and the minimum proxy
+distance. A failed QP or Ruckig call is a fault, never an exception.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from famhri_rt.collision.distances import DistanceField, minimum_distance
+from famhri_rt.collision.obstacles import Obstacle, scene_obstacles
+from famhri_rt.collision.proxies import panda_proxies
+from famhri_rt.dsl.scene import Scene
+from famhri_rt.ik.diff_ik import DiffIK
+from famhri_rt.ik.qp_status import DiffIKStatus
+from famhri_rt.kinematics.panda import PandaKinematics
+from famhri_rt.motion.cartesian_reference import CartesianReference
+from famhri_rt.motion.joint_filter import JointCommandState, JointFilter
+from famhri_rt.motion.limits import MotionLimits
+from famhri_rt.motion.state import CartesianState
+from famhri_rt.safety.faults import FLT511_QP_FAILED, FLT513_TRAJECTORY_GENERATION, Fault
+from famhri_rt.safety.monitors import JointMonitor, check_cartesian_speed, check_min_distance, check_workspace
+
+from .config import ExecutorConfig
+
+
+@dataclass(frozen=True)
+class TickOutput:
+    """The command of one tick, the reference it tracked, and what the monitors saw."""
+
+    command: JointCommandState
+    reference: CartesianState
+    tcp: np.ndarray
+    min_distance: float
+    fault: Fault | None
+
+
+class Controller:
+    """Holds the persistent solvers of the loop; :meth:`tick` once per period."""
+
+    def __init__(self, kin: PandaKinematics, q0: np.ndarray, scene: Scene, cfg: ExecutorConfig) -> None:
+        self.kin, self.cfg = kin, cfg
+        self.ik = DiffIK(kin, cfg.diffik)
+        self.filter = JointFilter(q0, cfg.dt)
+        self.field = DistanceField(kin, panda_proxies(), cfg.diffik.dampers.d_influence)
+        self.monitor = JointMonitor(cfg.dt)
+        self.monitor.seed(np.zeros(7))
+        pose = kin.tcp_pose(q0)
+        self.reference = CartesianReference(CartesianState.at_rest(pose.translation, pose.rotation), cfg.dt, cfg.motion)
+        self.q_nom = np.array(q0, dtype=float)
+        self.exclude: frozenset[str] = frozenset()
+        self.gripper_width = 0.08
+        self.set_scene(scene)
+
+    def set_scene(self, scene: Scene) -> None:
+        """Use the newest perceived scene for obstacles and the workspace."""
+        self.scene = scene
+        self.obstacles: list[Obstacle] = scene_obstacles(scene)
+        m = self.cfg.workspace_margin
+        self._ws_lo = np.asarray(scene.workspace.min) - m
+        self._ws_hi = np.asarray(scene.workspace.max) + m
+
+    def set_target(self, p: np.ndarray, R: np.ndarray, limits: MotionLimits | None = None) -> None:
+        """Start a straight segment to ``(p, R)`` from the current reference state."""
+        self.reference.set_target(np.asarray(p, float), np.asarray(R, float), limits)
+
+    @property
+    def state(self) -> JointCommandState:
+        """The last commanded joint state."""
+        return self.filter.state
+
+    def tick(self, k: int) -> TickOutput:
+        """Compute the command of tick ``k``."""
+        cfg, s = self.cfg, self.filter.state
+        ref = self.reference.step()
+        if self.reference.failed:
+            return TickOutput(s, ref, self.kin.tcp_pose(s.q).translation, np.inf, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 0.0}))
+        self.kin.update(s.q)
+        witnesses = self.field.witnesses(self.obstacles, self.gripper_width, self.exclude)
+        rows = self.field.rows(witnesses)
+        d_min = minimum_distance(witnesses)
+        res = self.ik.step(s.q, s.dq, ref, self.q_nom, rows)
+        if not res.ok:
+            return TickOutput(s, ref, self.kin.tcp_pose(s.q).translation, d_min, Fault(FLT511_QP_FAILED, k, {"infeasible": float(res.status is DiffIKStatus.INFEASIBLE), "position_error": res.position_error}))
+        cmd = self.filter.step(res.dq)
+        if self.filter.failed:
+            return TickOutput(s, ref, self.kin.tcp_pose(s.q).translation, d_min, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 1.0}))
+        pose, J = self.kin.tcp_pose_and_jacobian(cmd.q)
+        tcp = pose.translation
+        fault = (
+            self.monitor.check(k, cmd.q, cmd.dq)
+            or check_cartesian_speed(k, J[:3] @ cmd.dq, min(cfg.speed_factor * cfg.motion.v_max, 1.7))
+            or check_workspace(k, tcp, self._ws_lo, self._ws_hi)
+            or check_min_distance(k, d_min, cfg.min_distance)
+        )
+        return TickOutput(cmd, ref, tcp, d_min, fault)

@@ -1,0 +1,103 @@
+"""The verifier's kinematic pass: every pose the skills will command is reachable.
+
+A plug-in :class:`famhri_rt.dsl.checks.Check`. For each step it compiles the
+step into segments (as the executor will), and solves the casadi/IPOPT IK of
+the end pose of every move segment under the joint limits (with the IK's
+margin), seeded from the previous solution and the ready pose. Findings:
+
+- FAM401: a pose (grasp, place, carry, tilt, ...) cannot be reached within the joint limits;
+- FAM402: at the IK solution a part of the arm or hand would be below the table top;
+- FAM403: a ``rotate`` would take the wrist (joint 7) beyond its range;
+- FAM404: the step cannot be turned into motion (e.g. no free spot for a swap).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+from famhri_rt.collision.posed import CapsulePoser
+from famhri_rt.collision.proxies import panda_proxies
+from famhri_rt.dsl.checks.base import Finding, StepContext
+from famhri_rt.dsl.codes import CodeInfo, Severity, register
+from famhri_rt.dsl.primitives import Plan
+from famhri_rt.dsl.resolve import resolve_step
+from famhri_rt.dsl.scene import Scene
+from famhri_rt.dsl.state import PlanState
+from famhri_rt.kinematics.ik import PandaIK
+from famhri_rt.kinematics.panda import PandaKinematics
+from famhri_rt.robot import READY_Q
+
+from .compile import SkillError, compile_step
+from .config import SkillConfig
+from .free_spot import NoFreeSpot
+
+FAM401 = register(CodeInfo("FAM401", Severity.ERROR, "a pose of the step is out of reach within the joint limits")).code
+FAM402 = register(CodeInfo("FAM402", Severity.ERROR, "at a pose of the step the arm would reach below the table top")).code
+FAM403 = register(CodeInfo("FAM403", Severity.ERROR, "the rotation takes joint 7 beyond its range")).code
+FAM404 = register(CodeInfo("FAM404", Severity.ERROR, "the step cannot be turned into motion")).code
+
+#: Links that stand on the table and are not checked against it.
+_ON_TABLE = ("panda_link0", "panda_link1")
+
+
+class ReachabilityCheck:
+    """FAM401-FAM404; needs the scene. One instance checks one plan at a time."""
+
+    name = "kinematics"
+    scene_free = False
+
+    def __init__(self, skills: SkillConfig = SkillConfig(), start_q: np.ndarray = READY_Q) -> None:
+        self.skills, self.start_q = skills, np.asarray(start_q, dtype=float)
+        self.ik = PandaIK()
+        self.kin = PandaKinematics()
+        self.poser = CapsulePoser(self.kin, panda_proxies())
+        self._above = np.array([n not in _ON_TABLE for n in self.poser.names])
+        self.solutions: list[tuple[int, str, np.ndarray]] = []  # (step, segment name, q) of the last plan
+
+    def _reset(self) -> None:
+        pose = self.kin.tcp_pose(self.start_q)
+        self.q, self.pos, self.rot = self.start_q.copy(), pose.translation.copy(), pose.rotation.copy()
+        self.solutions = []
+
+    def check_step(self, ctx: StepContext) -> Iterable[Finding]:
+        if ctx.index == 0:
+            self._reset()
+        scene = ctx.scene
+        assert scene is not None
+        if resolve_step(ctx.step, scene)[1]:
+            return  # its targets do not resolve: already reported (FAM1xx)
+        try:
+            segments = compile_step(ctx.plan, ctx.index, ctx.before, scene, self.pos, self.rot, self.skills)
+        except (SkillError, NoFreeSpot, KeyError) as exc:
+            yield Finding(FAM404, f"{ctx.step.action} cannot be turned into motion: {exc}", ctx.index)  # type: ignore[attr-defined]
+            return
+        for seg in segments:
+            if seg.kind != "move":
+                continue
+            r = self.ik.solve(seg.position, seg.rotation, [self.q, self.start_q])
+            p = seg.position
+            where = f"({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m"
+            if not r.success:
+                if seg.name == "rotate":
+                    yield Finding(FAM403, f"rotate to this wrist angle needs joint 7 beyond [-2.8973, 2.8973] rad (best IK misses by {np.degrees(r.rotation_error):.1f} deg)", ctx.index, "degrees")
+                else:
+                    yield Finding(FAM401, f"the {seg.name} pose at {where} is out of reach within the joint limits (best IK misses by {r.position_error * 1000:.1f} mm)", ctx.index)
+                return
+            low = self._lowest(r.q)
+            if low < scene.table_height:
+                yield Finding(FAM402, f"at the {seg.name} pose at {where} the hand reaches {scene.table_height - low:.3f} m below the table top", ctx.index)
+                return
+            self.q, self.pos, self.rot = r.q, seg.position, seg.rotation
+            self.solutions.append((ctx.index, seg.name, r.q))
+
+    def _lowest(self, q: np.ndarray) -> float:
+        """Lowest point (m) of the arm's capsule proxies above link 1 at ``q``."""
+        self.kin.update(q)
+        pc = self.poser.pose()
+        low = np.minimum(pc.a[:, 2], pc.b[:, 2]) - pc.radius
+        return float(low[self._above].min())
+
+    def finish(self, final: PlanState, plan: Plan, scene: Scene | None) -> Iterable[Finding]:
+        return ()

@@ -1,0 +1,66 @@
+"""Judge a plan's intended effects on the simulation's ground truth (see :mod:`.predicates`).
+
+``on`` -> :func:`.predicates.on_plate` (contact, centre over the footprint, at
+rest; for a non-plate target the same test against that object); ``at`` ->
+:func:`.predicates.at_table_position`; ``poured`` -> at least 70 % of the
+spheres that left the cup rest on the target or its support
+(:func:`.predicates.pour_result`); ``swapped`` -> each within 2 cm of the
+other's starting place; ``held`` -> held and lifted; ``tcp_at`` -> the TCP
+within 1 cm of the hover point. Starting places are recorded by
+:class:`Judge` before the run.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from famhri_rt.effects import Effect
+
+from . import predicates
+from .world import World
+
+#: The executor's success rule for pouring (issue: 70 % of what left the cup).
+POUR_ON_TARGET = 0.7
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """An effect and whether it holds."""
+
+    effect: Effect
+    held: bool
+
+    def to_json(self) -> dict[str, object]:
+        """``{"effect": "...", "held": true|false}``."""
+        return {"effect": self.effect.describe(), "held": self.held}
+
+
+class Judge:
+    """Remembers where objects started; :meth:`judge` evaluates effects at the end."""
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+        self.start = {oid: world.object_pose(oid)[0].copy() for oid in world.object_ids}
+
+    def holds(self, e: Effect) -> bool:
+        """Whether one effect holds now."""
+        w = self.world
+        if e.kind == "on":
+            return predicates.on_plate(w, e.objects[0], e.objects[1])
+        if e.kind == "at":
+            return predicates.at_table_position(w, e.objects[0], e.point[:2])  # type: ignore[index]
+        if e.kind == "poured":
+            r = predicates.pour_result(w, e.objects[0], e.objects[1])
+            return r.left > 0 and r.fraction_on_target >= POUR_ON_TARGET
+        if e.kind == "swapped":
+            a, b = e.objects
+            return predicates.swapped(w, a, b, self.start[a], self.start[b])
+        if e.kind == "held":
+            return predicates.held_and_lifted(w, e.objects[0])
+        return predicates.tcp_at(w, tuple(np.asarray(e.point, dtype=float)))  # type: ignore[arg-type]
+
+    def judge(self, effects: list[Effect]) -> list[Verdict]:
+        """A verdict per effect."""
+        return [Verdict(e, self.holds(e)) for e in effects]
