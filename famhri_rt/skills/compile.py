@@ -31,10 +31,13 @@ from famhri_rt.dsl.state import ObjectPose, PlanState, clearance_tcp_z, grasp_of
 
 from .config import SkillConfig
 from .free_spot import free_spot
+from .hand_yaw import clear_yaw
 from .placement import place_xy
 from .segment import Segment, down_with_yaw, rot_axis, rot_z, yaw_of
 
 LIQUID, TABLE = "liquid", "table"
+#: Height (m) of the hand's underside above the TCP (the fingers' base).
+HAND_BOTTOM_ABOVE_TCP = 0.058
 
 
 class SkillError(RuntimeError):
@@ -101,7 +104,12 @@ def compile_step(plan: Plan, index: int, state: PlanState, scene: Scene, tcp_pos
         oid = _resolve(step.target, scene, True).object_id
         assert oid is not None
         c = np.asarray(state.objects[oid].center) + np.array([0.0, 0.0, grasp_offset(scene, oid, geo)])
-        rot = down_with_yaw(_grasp_yaw(scene, oid, yaw_of(b.rot)))
+        o = scene.object(oid)
+        symmetric = o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3
+        yaw = _grasp_yaw(scene, oid, yaw_of(b.rot))
+        if symmetric:  # any yaw grips it: turn the hand's long side away from the neighbours
+            yaw = clear_yaw(state, scene, (c[0], c[1]), yaw, c[2] + HAND_BOTTOM_ABOVE_TCP, frozenset({oid}))
+        rot = down_with_yaw(yaw)
         b.travel((c[0], c[1]), clearance_tcp_z(state, scene, geo, None), rot, None, frozenset({LIQUID}), "approach")
         b.move("descend", c, speed=cfg.descend_speed, approach=frozenset({oid}), contact_ok=frozenset({oid, LIQUID}), transit=True)
     elif isinstance(step, CloseGripper):
@@ -152,8 +160,12 @@ def _put(b: _Builder, plan: Plan, index: int, state: PlanState, scene: Scene, ta
         base, support = top_of(state, scene, target.object_id), _support_chain(state, target.object_id)  # type: ignore[arg-type]
     else:
         base, support = scene.table_height, frozenset({TABLE})
-    b.travel(xy, clearance_tcp_z(state, scene, geo, held), b.rot, held, frozenset({held, LIQUID}), "carry")
     z = base + hang(scene, held, geo) + cfg.place_gap
+    o = scene.object(held)
+    rot = b.rot
+    if o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3:  # the held object turns with the hand
+        rot = down_with_yaw(clear_yaw(state, scene, xy, yaw_of(b.rot), z + HAND_BOTTOM_ABOVE_TCP, support | {held}))
+    b.travel(xy, clearance_tcp_z(state, scene, geo, held), rot, held, frozenset({held, LIQUID}), "carry")
     b.move("place", np.array([xy[0], xy[1], z]), speed=cfg.descend_speed, holding=held, approach=support, contact_ok=support | {held, LIQUID})
 
 
