@@ -49,6 +49,7 @@ FLT516_GRASP_MISSED = "FLT516"
 FLT517_STEP_NOT_EXECUTABLE = "FLT517"
 FLT518_SWEPT_COLLISION = "FLT518"
 FLT519_SEGMENT_UNREACHABLE = "FLT519"
+FLT520_PATH_BLOCKED = "FLT520"
 
 FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT501_JOINT_POSITION, _E, "commanded joint position outside the Panda's range"),
@@ -70,6 +71,7 @@ FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT517_STEP_NOT_EXECUTABLE, _E, "a step could not be turned into motion (target gone, no free spot)"),
     FaultInfo(FLT518_SWEPT_COLLISION, _E, "refused before moving: the exact meshes would collide along the segment"),
     FaultInfo(FLT519_SEGMENT_UNREACHABLE, _E, "refused before moving: the segment's end pose has no IK solution within the limits"),
+    FaultInfo(FLT520_PATH_BLOCKED, _E, "an obstacle holds the arm back from its reference (collision dampers at the safety distance)"),
 )
 
 _BY_CODE = {f.code: f for f in FAULTS}

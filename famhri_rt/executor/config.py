@@ -28,7 +28,10 @@ class ExecutorConfig:
     - ``scene_period``, ``contact_period`` (ticks): perception and contact rates;
     - ``paced``: run on the wall clock (else simulated time, as fast as possible);
       ``max_consecutive_misses`` and ``hard_bound`` (s) are the paced deadline rule;
-    - ``settle_time`` (s): hold still at the end before judging the outcome.
+    - ``settle_time`` (s): hold still at the end before judging the outcome;
+    - ``blocked_distance``, ``blocked_lag`` (m): a move is blocked (FLT520) when a
+      proxy is within ``d_safe + blocked_distance`` while the commanded TCP lags
+      the reference by more than ``blocked_lag``.
     """
 
     dt: float = 0.001
@@ -52,3 +55,5 @@ class ExecutorConfig:
     max_consecutive_misses: int = 20
     hard_bound: float = 0.005
     settle_time: float = 0.5
+    blocked_distance: float = 0.003
+    blocked_lag: float = 0.005

@@ -7,6 +7,13 @@ become velocity-damper rows, the QP returns ``dq``, the jerk filter turns it
 into the next commanded state, and the monitors check that state against the
 Panda table, the Cartesian speed limit, the workspace and the minimum proxy
 distance. A failed QP or Ruckig call is a fault, never an exception.
+
+One Pinocchio pass per tick: the monitors' forward kinematics at the new
+command is the configuration the next tick starts from, so the distances and
+the diff-IK of that tick reuse it (:meth:`PandaKinematics.update` skips a
+repeated ``q``). Witnesses and damper rows stay in preallocated arrays
+(:class:`WitnessArrays`, :class:`DamperRows`), and only the rows the QP takes
+(the ``max_collision_rows`` closest) are built.
 """
 
 from __future__ import annotations
@@ -15,10 +22,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from famhri_rt.collision.distances import DistanceField, minimum_distance
+from famhri_rt.collision.distances import DistanceField
 from famhri_rt.collision.obstacles import Obstacle, scene_obstacles
 from famhri_rt.collision.proxies import panda_proxies
 from famhri_rt.dsl.scene import Scene
+from famhri_rt.ik.dampers import DamperRows
 from famhri_rt.ik.diff_ik import DiffIK
 from famhri_rt.ik.qp_status import DiffIKStatus
 from famhri_rt.kinematics.panda import PandaKinematics
@@ -58,6 +66,8 @@ class Controller:
         self.q_nom = np.array(q0, dtype=float)
         self.exclude: frozenset[str] = frozenset()
         self.gripper_width = 0.08
+        self._rows = DamperRows.empty(max(cfg.diffik.max_collision_rows, 1), kin.nq)
+        self._tcp_p = kin.data.oMf[kin.tcp_id].translation  # live view
         self.set_scene(scene)
 
     def set_scene(self, scene: Scene) -> None:
@@ -79,25 +89,25 @@ class Controller:
 
     def tick(self, k: int) -> TickOutput:
         """Compute the command of tick ``k``."""
-        cfg, s = self.cfg, self.filter.state
+        cfg, s, kin = self.cfg, self.filter.state, self.kin
         ref = self.reference.step()
         if self.reference.failed:
-            return TickOutput(s, ref, self.kin.tcp_pose(s.q).translation, np.inf, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 0.0}))
-        self.kin.update(s.q)
-        witnesses = self.field.witnesses(self.obstacles, self.gripper_width, self.exclude)
-        rows = self.field.rows(witnesses)
-        d_min = minimum_distance(witnesses)
+            return TickOutput(s, ref, kin.tcp_pose(s.q).translation, np.inf, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 0.0}))
+        kin.update(s.q)
+        witnesses = self.field.measure(self.obstacles, self.gripper_width, self.exclude)
+        rows = self.field.damper_rows(witnesses, cfg.diffik.max_collision_rows, self._rows)
+        d_min = witnesses.minimum()
         res = self.ik.step(s.q, s.dq, ref, self.q_nom, rows)
         if not res.ok:
-            return TickOutput(s, ref, self.kin.tcp_pose(s.q).translation, d_min, Fault(FLT511_QP_FAILED, k, {"infeasible": float(res.status is DiffIKStatus.INFEASIBLE), "position_error": res.position_error}))
+            return TickOutput(s, ref, kin.tcp_pose(s.q).translation, d_min, Fault(FLT511_QP_FAILED, k, {"infeasible": float(res.status is DiffIKStatus.INFEASIBLE), "position_error": res.position_error}))
         cmd = self.filter.step(res.dq)
         if self.filter.failed:
-            return TickOutput(s, ref, self.kin.tcp_pose(s.q).translation, d_min, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 1.0}))
-        pose, J = self.kin.tcp_pose_and_jacobian(cmd.q)
-        tcp = pose.translation
+            return TickOutput(s, ref, kin.tcp_pose(s.q).translation, d_min, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 1.0}))
+        J = kin.tcp_jacobian(cmd.q)
+        tcp = self._tcp_p.copy()
         fault = (
             self.monitor.check(k, cmd.q, cmd.dq)
-            or check_cartesian_speed(k, J[:3] @ cmd.dq, min(cfg.speed_factor * cfg.motion.v_max, 1.7))
+            or check_cartesian_speed(k, J[:3] @ cmd.dq, min(cfg.speed_factor * self.reference.limits.v_max, 1.7))
             or check_workspace(k, tcp, self._ws_lo, self._ws_hi)
             or check_min_distance(k, d_min, cfg.min_distance)
         )

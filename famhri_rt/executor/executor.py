@@ -10,6 +10,10 @@ segment runs in the fixed-rate loop until it is done:
   that closes to under 5 mm has missed, FLT516);
 - ``wait``: its duration has passed.
 
+A move whose TCP lags its reference by more than ``blocked_lag`` while a
+proxy sits at the dampers' safety distance is blocked (FLT520): something
+stands in the way and the arm stops instead of pushing on.
+
 Every tick the monitors (controller), the deadline rule and, every
 ``contact_period`` ticks, the unplanned-contact rule run; the first fault
 starts the safe stop (a Ruckig brake to rest within the limits, then hold),
@@ -34,7 +38,8 @@ from famhri_rt.kinematics.so3 import log3
 from famhri_rt.robot import GripperCommand, JointCommand, RobotBackend
 from famhri_rt.safety.deadline import DeadlineMonitor
 from famhri_rt.safety.faults import (FLT514_UNPLANNED_CONTACT, FLT515_SEGMENT_TIMEOUT, FLT516_GRASP_MISSED,
-                                     FLT517_STEP_NOT_EXECUTABLE, FLT518_SWEPT_COLLISION, FLT519_SEGMENT_UNREACHABLE, Fault)
+                                     FLT517_STEP_NOT_EXECUTABLE, FLT518_SWEPT_COLLISION, FLT519_SEGMENT_UNREACHABLE,
+                                     FLT520_PATH_BLOCKED, Fault)
 from famhri_rt.safety.monitors import JointMonitor
 from famhri_rt.safety.safe_stop import SafeStop, StopReport
 from famhri_rt.skills.advance import advance
@@ -145,6 +150,7 @@ class Executor:
         k, cfg = self.k, self.cfg
         t0 = time.perf_counter()
         out = self.ctrl.tick(k)
+        self.last = out
         if out.fault is None:
             c = out.command
             self.robot.write_command(JointCommand(c.q, c.dq))
@@ -223,11 +229,19 @@ class Executor:
                 if self.k > end:
                     raise _Stopped(Fault(FLT515_SEGMENT_TIMEOUT, self.k, {"budget_s": budget}))
                 self._tick()
+                self._check_blocked()
         elif seg.kind == "gripper":
             self.robot.command_gripper(GripperCommand(seg.width, seg.force if seg.force else 70.0))  # type: ignore[arg-type]
             self._settle_gripper(seg)
         else:
             self._hold(seg.duration)
+
+    def _check_blocked(self) -> None:
+        """FLT520 when a proxy sits at the dampers' safety distance while the TCP lags its reference."""
+        out, cfg = self.last, self.cfg
+        lag = float(np.linalg.norm(out.reference.p - out.tcp))
+        if out.min_distance < cfg.diffik.dampers.d_safe + cfg.blocked_distance and lag > cfg.blocked_lag:
+            raise _Stopped(Fault(FLT520_PATH_BLOCKED, self.k, {"distance_m": out.min_distance, "lag_m": lag}))
 
     def _arrived(self, seg: Segment) -> bool:
         if not self.ctrl.reference.finished:

@@ -21,13 +21,14 @@ from famhri_rt.collision.posed import CapsulePoser
 from famhri_rt.collision.proxies import panda_proxies
 from famhri_rt.dsl.checks.base import Finding, StepContext
 from famhri_rt.dsl.codes import CodeInfo, Severity, register
-from famhri_rt.dsl.primitives import Plan
+from famhri_rt.dsl.primitives import Plan, Rotate
 from famhri_rt.dsl.resolve import resolve_step
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import PlanState
 from famhri_rt.kinematics.ik import PandaIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.robot import READY_Q
+from famhri_rt.safety.limits import PANDA
 
 from .compile import SkillError, compile_step
 from .config import SkillConfig
@@ -54,6 +55,7 @@ class ReachabilityCheck:
         self.kin = PandaKinematics()
         self.poser = CapsulePoser(self.kin, panda_proxies())
         self._above = np.array([n not in _ON_TABLE for n in self.poser.names])
+        self._link7 = self.kin.frame_id("panda_link7")
         self.solutions: list[tuple[int, str, np.ndarray]] = []  # (step, segment name, q) of the last plan
 
     def _reset(self) -> None:
@@ -76,7 +78,15 @@ class ReachabilityCheck:
         for seg in segments:
             if seg.kind != "move":
                 continue
-            r = self.ik.solve(seg.position, seg.rotation, [self.q, self.start_q])
+            seeds = [self.q, self.start_q]
+            if isinstance(ctx.step, Rotate):
+                q7 = self._wrist_after(np.deg2rad(ctx.step.degrees))
+                lo, hi = PANDA.q_min[6] + self.ik.settings.margin, PANDA.q_max[6] - self.ik.settings.margin
+                if not lo <= q7 <= hi:
+                    yield Finding(FAM403, f"rotate by {ctx.step.degrees:g} degrees turns joint 7 from {self.q[6]:.2f} to {q7:.2f} rad, beyond its range [{PANDA.q_min[6]:.4f}, {PANDA.q_max[6]:.4f}]", ctx.index, "degrees")
+                    return
+                seeds = [np.concatenate([self.q[:6], [q7]]), *seeds]
+            r = self.ik.solve(seg.position, seg.rotation, seeds)
             p = seg.position
             where = f"({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m"
             if not r.success:
@@ -91,6 +101,16 @@ class ReachabilityCheck:
                 return
             self.q, self.pos, self.rot = r.q, seg.position, seg.rotation
             self.solutions.append((ctx.index, seg.name, r.q))
+
+    def _wrist_after(self, angle: float) -> float:
+        """Joint 7 (rad) after turning the hand by ``angle`` (rad, CCW from above) about the vertical.
+
+        The turn is made by the wrist: ``dq7 = angle / a_z`` with ``a_z`` the vertical component
+        of joint 7's axis (the z axis of ``panda_link7``), -1 for a hand pointing straight down.
+        """
+        self.kin.update(self.q)
+        a_z = float(self.kin.data.oMf[self._link7].rotation[2, 2])
+        return float(self.q[6] + angle / a_z) if abs(a_z) > 0.5 else float(self.q[6])
 
     def _lowest(self, q: np.ndarray) -> float:
         """Lowest point (m) of the arm's capsule proxies above link 1 at ``q``."""
