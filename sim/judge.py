@@ -63,4 +63,4 @@ class Judge:
 
     def judge(self, effects: list[Effect]) -> list[Verdict]:
         """A verdict per effect."""
-        return [Verdict(e, self.holds(e)) for e in effects]
+        return [Verdict(e, bool(self.holds(e))) for e in effects]

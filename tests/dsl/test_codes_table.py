@@ -37,16 +37,16 @@ def test_warnings_are_exactly_the_advisory_rules() -> None:
 
 
 def test_plugin_codes_register_once() -> None:
-    info = CodeInfo("FAM401", Severity.ERROR, "target out of kinematic reach")
+    info = CodeInfo("FAM499", Severity.ERROR, "target out of kinematic reach")
     try:
-        assert register(info) is info and CODES["FAM401"] == info
-        register(CodeInfo("FAM401", Severity.ERROR, "target out of kinematic reach"))  # same row: fine
+        assert register(info) is info and CODES["FAM499"] == info
+        register(CodeInfo("FAM499", Severity.ERROR, "target out of kinematic reach"))  # same row: fine
         with pytest.raises(ValueError):
-            register(CodeInfo("FAM401", Severity.WARNING, "something else"))
+            register(CodeInfo("FAM499", Severity.WARNING, "something else"))
         with pytest.raises(ValueError):
             register(CodeInfo("FAM101", Severity.WARNING, "unknown object id"))
     finally:
-        CODES.pop("FAM401", None)
+        CODES.pop("FAM499", None)
 
 
 def test_docs_list_the_same_codes(repo_root) -> None:  # type: ignore[no-untyped-def]
