@@ -1,7 +1,7 @@
 """Benchmark of the gaze trajectory filter: the paper's ablation table (6 methods x 8 cells).
 
 Run:  python benchmarks/bench_gaze_filter.py [--trials 500] [--seed 0] [--json]
-      [--noise paper|jitter|ring] [--sweep saccadic|smooth] [--scene all|S1|S234]
+      [--noise paper|jitter|ring] [--sweep mixed|saccadic|smooth] [--scene all|S1|S234]
       [--segment-choice longest|latest] [--no-speed]
 
 What it measures
@@ -36,7 +36,7 @@ given ``px_per_cm = f / d`` with d the distance to the layout centre, what a
 caller knows from the gaze depth. Boxes and masks are the projections of the
 objects' cylinders (spheres for fruit); the object centre is the box centre.
 Gaze, in continuous time, sampled at the Aria eye-tracking rates 10, 30, 90 Hz
-with a random phase, inside word windows of 0.2-0.6 s:
+with a random phase, inside word windows of 0.2-0.6 s (``WORD_S``):
 * the point looked at: on an object, its middle (cylinder axis at mid height,
   plate top) plus a uniform offset within 30 % of its radius (35 % for plates),
   +-25 % of its height; on the table, a table point;
@@ -50,27 +50,54 @@ with a random phase, inside word windows of 0.2-0.6 s:
   ``--noise jitter``, all of it white per-sample noise (sigma 1.26 cm per axis,
   Rayleigh mean 1.58 cm, sd 0.83 cm), and ``--noise ring``, per-sample error of
   magnitude N(1.58, 0.62) cm in a random direction (no bias).
-* saccades: main sequence duration 21 ms + 2.2 ms/deg, minimum-jerk profile;
-  primary saccades undershoot (gain N(0.93, 0.05), scatter 4 % of amplitude) and
-  a corrective saccade follows after 100-200 ms when the error exceeds 1 deg;
-* sweeps (``--sweep saccadic``, default): the gaze travels in steps along a path
-  (to or from a point 15-40 cm away: another object half of the time, else the
-  table), landing on table points along the path (lateral scatter 2 cm) with
-  short pauses of 80-200 ms between the steps; ``--sweep smooth``: the gaze moves
-  at constant speed along the path (no pauses), an idealised sweep.
-Patterns (window [0, T)):
+* saccades: main sequence duration 21 ms + 2.2 ms/deg, minimum-jerk profile; a
+  primary saccade onto a target to fixate (G2) undershoots (gain N(0.93, 0.05),
+  scatter 4 % of the amplitude) and a corrective saccade follows after 100-200 ms
+  when the error exceeds 1 deg;
+* sweeps (the paper's "saccade behavior"), one of two kinds per trial with
+  ``--sweep mixed`` (default), or all of one kind:
+  ``saccadic``, a scan: steps of U(5, 15) cm (``SCAN_STEP_CM``) to table points
+  along the path (lateral scatter sd 2 cm, ``SCAN_LATERAL_CM``) with brief pauses
+  of U(60, 150) ms between them (``SCAN_PAUSE_S``; at the paper's 10 Hz a pause
+  holds one or two samples, never the three of a fixation);
+  ``smooth``, a glide at constant speed (a head-driven gaze shift), U(40, 120)
+  cm/s on the table (``SMOOTH_SPEED_CM_S``) when the sweep keeps its own pace;
+* the far end of a sweep (where G2 and G4 come from, where G3 goes): half of the
+  time a look-alike (another candidate of the target's category: the other cup,
+  another pawn), a quarter of the time another object (in S1, another pawn), a
+  quarter a table point 20-45 cm from the target (``FAR_ALIKE``, ``FAR_OBJECT``,
+  ``FAR_TABLE_CM``); objects closer than 15 cm to the target are not far ends
+  (``FAR_OBJECT_MIN_CM``; S1's neighbours, 15 cm, are). Why so many look-alikes:
+  the paper's scenes are built on look-alikes, and its baselines need them: last
+  gaze at 0.35 on long G3 means the gaze, leaving the target, ended nearer another
+  candidate in two windows of three, and uniform weight at 0.13 on long G4 that
+  the early samples sat nearer another candidate; with two candidates a sweep
+  that neither starts nor ends on the other one cannot do that.
+Patterns (window [0, T); the switch times are fractions of T):
 * G1 fixed on the target through the window;
-* G2 the window opens during a sweep towards the target, which the gaze
-  reaches at U(0.25, 0.6) T and then fixates;
-* G3 fixating the target from before the window until U(0.4, 0.75) T, then a
-  sweep away until the end;
-* G4 a sweep through the window that reaches the target at U(0.55, 0.9) T with
-  gain N(1.0, 0.1) and keeps drifting on in the sweep direction at 0-20 cm/s
-  (the paper's "due to inertia, the later gaze point may drift away").
+* G2 "sweep, then fixed gaze at the target": a sweep from the far end, at its
+  own pace (scan pauses U(60, 150) ms, or a glide at U(40, 120) cm/s), whose
+  primary saccade lands at U(0.25, 0.6) T (``G2_ARRIVAL``), then the fixation
+  (with the corrective saccade);
+* G3 "fixed gaze at the target, then sweep": fixating from before the window
+  until U(0.4, 0.75) T (``G3_DEPARTURE``), then a sweep at its own pace towards
+  the far end, resting there if it gets there;
+* G4 "sweep until near the target; due to inertia, the later gaze point may
+  drift away from the target (gaze noise)": the gaze leaves the far end at
+  U(-0.1, 0.1) T (``G4_START``: the window opens as the sweep starts) and sweeps
+  through the window to reach the target at U(0.65, 0.95) T (``G4_ARRIVAL``);
+  a scan chooses its number of steps (>= 2 cm each) so that pauses of a drawn
+  U(60, 150) ms fill that time, then stretches or shrinks the pauses to fill it
+  exactly (within 40-250 ms); a glide takes the speed that fills it. The last
+  step lands on the target overshooting along the sweep by U(-0.5, 2.5) cm
+  (``G4_OVERSHOOT_CM``) with scatter sd 0.5 cm (``G4_LANDING_SD_CM``), no
+  corrective saccade, and the gaze keeps drifting on in the sweep's direction at
+  U(0, 15) cm/s (``G4_DRIFT_CM_S``): the last samples are off the target by
+  gaze-noise amounts, and no fixation forms on it within the window.
 Cells: short = 10 Hz with N <= 3 (N = 2 or 3 for 0.2-0.4 s words); long = N > 3
 at 10, 30 or 90 Hz (one third each). The four scenarios S1, S2, S3, S4 in turn (S2-S4 share
-the cup/fruit/plate layout), so a quarter of the trials are S1. Trials are redrawn until the
-pattern shows in the samples: for G2-G4 at least one sample on each side of the switch (the
+the cup/fruit/plate layout), so a quarter of the trials are S1. Sample times are redrawn until
+the pattern shows in the samples: for G2-G4 at least one sample on each side of the switch (the
 arrival at, or the departure from, the target). Seeded: the same seed gives the same table.
 """
 
@@ -210,6 +237,33 @@ def look_point(obj: Obj, rng: np.random.Generator) -> np.ndarray:
 
 
 # --------------------------------------------------------------------------- gaze process
+#: Scanning sweeps: step amplitude (cm on the table) and the pause (intersaccadic fixation, s)
+#: between two steps; lateral scatter (sd, cm) of the intermediate landing points.
+SCAN_STEP_CM = (5.0, 15.0)
+SCAN_PAUSE_S = (0.06, 0.15)
+SCAN_LATERAL_CM = 2.0
+#: Smooth sweeps: constant gaze speed on the table (cm/s) when the sweep keeps its own pace.
+SMOOTH_SPEED_CM_S = (40.0, 120.0)
+#: The far end of a sweep: a table point this far from the target (cm), or another object at
+#: least ``FAR_OBJECT_MIN_CM`` away.
+FAR_TABLE_CM = (20.0, 45.0)
+FAR_OBJECT_MIN_CM = 15.0
+FAR_ALIKE, FAR_OBJECT = 0.5, 0.25
+#: Word windows (s).
+WORD_S = (0.2, 0.6)
+#: When the pattern switches, as a fraction of the window T: G2 arrival, G3 departure, G4 arrival.
+G2_ARRIVAL = (0.25, 0.60)
+G3_DEPARTURE = (0.40, 0.75)
+G4_ARRIVAL = (0.65, 0.95)
+#: G4: when the gaze leaves the far end (fraction of T; the window opens as the sweep starts), the
+#: overshoot of its last step along the sweep (cm), the landing scatter (sd, cm) and the drift on
+#: after it in the sweep's direction (cm/s): no corrective saccade, the gaze does not settle.
+G4_START = (-0.10, 0.10)
+G4_OVERSHOOT_CM = (-0.5, 2.5)
+G4_LANDING_SD_CM = 0.5
+G4_DRIFT_CM_S = (0.0, 15.0)
+
+
 @dataclass
 class Leg:
     """A piece of the gaze path: a fixation at ``p0`` or a movement ``p0 -> p1`` over [t0, t1] (s, px)."""
@@ -227,65 +281,115 @@ def saccade_duration(p0: np.ndarray, p1: np.ndarray) -> float:
     return (21.0 + 2.2 * amp_deg) / 1000.0
 
 
-def other_point(rng: np.random.Generator, objs: list[Obj], target: int, cam: Camera) -> np.ndarray:
-    """Where a sweep comes from or goes to (px): another object half of the time, else a table point
-    15-40 cm from the target."""
-    others = [o for i, o in enumerate(objs) if i != target]
-    if rng.uniform() < 0.5:
-        return cam.project(look_point(others[rng.integers(len(others))], rng))[0]
+def far_point(rng: np.random.Generator, objs: list[Obj], target: int, cands: list[int], cam: Camera
+              ) -> np.ndarray:
+    """The far end of a sweep (px): half of the time a look-alike (another candidate of the target's
+    category), a quarter another object (S1 has no other kind: another pawn), a quarter a table point
+    20-45 cm from the target (inside the 110 x 70 cm table)."""
+    far_enough = [i for i, o in enumerate(objs)
+                  if i != target and np.linalg.norm(o.xy - objs[target].xy) >= FAR_OBJECT_MIN_CM]
+    alike = [i for i in far_enough if i in cands]
+    other = [i for i in far_enough if i not in cands] or alike
+    u = rng.uniform()
+    pool = alike if u < FAR_ALIKE else other if u < FAR_ALIKE + FAR_OBJECT else []
+    if pool:
+        return cam.project(look_point(objs[pool[rng.integers(len(pool))]], rng))[0]
     for _ in range(100):
         ang = rng.uniform(0, 2 * np.pi)
-        xy = objs[target].xy + rng.uniform(15.0, 40.0) * np.array([np.cos(ang), np.sin(ang)])
+        xy = objs[target].xy + rng.uniform(*FAR_TABLE_CM) * np.array([np.cos(ang), np.sin(ang)])
         if abs(xy[0]) <= 55 and abs(xy[1]) <= 35:
             break
     return cam.project(np.array([xy[0], xy[1], 0.0]))[0]
 
 
-def sweep_legs(rng, a: np.ndarray, b: np.ndarray, t_start: float, t_cover_end: float, k: float,
-               smooth: bool, towards_end: bool) -> tuple[list[Leg], float]:
-    """Legs of a sweep from a to b (px). With ``towards_end`` the sweep ends (arrives at b) at
-    ``t_cover_end`` and starts before ``t_start``; otherwise it starts at ``t_start`` and lasts
-    past ``t_cover_end``. Returns the legs and the time of the last leg's end."""
-    span = t_cover_end - t_start
+def scan_points(rng, a: np.ndarray, b: np.ndarray, k: float, n: int) -> list[np.ndarray]:
+    """Landing points of an n-step scanning sweep from a to b (px): a, n - 1 table points along the
+    way (lateral scatter 2 cm), b."""
     dist = float(np.linalg.norm(b - a))
-    if smooth:
-        dur = rng.uniform(1.0, 1.5) * max(span, 0.05)
-        t0 = t_cover_end - dur if towards_end else t_start
-        return [Leg("lin", t0, t0 + dur, a, b)], t0 + dur
-    for n in range(1, 8):
-        fr = np.arange(1, n + 1) / n
-        normal = np.array([-(b - a)[1], (b - a)[0]]) / max(dist, 1e-9)
-        pts = [a] + [a + f * (b - a) + (rng.normal(0.0, 2.0 * k) * normal if f < 1 else 0) for f in fr]
-        sacs = [saccade_duration(pts[i], pts[i + 1]) for i in range(n)]
-        pauses = rng.uniform(0.08, 0.20, n)
-        total = sum(sacs) + pauses[1:].sum() if towards_end else sum(sacs) + pauses.sum()
-        if total >= span or n == 7:
-            break
+    normal = np.array([-(b - a)[1], (b - a)[0]]) / max(dist, 1e-9)
+    mids = [a + (i / n) * (b - a) + rng.normal(0.0, SCAN_LATERAL_CM * k) * normal for i in range(1, n)]
+    return [a, *mids, b]
+
+
+def scan_steps(rng, a: np.ndarray, b: np.ndarray, k: float) -> int:
+    """Number of steps of a scanning sweep: the path in steps of U(5, 15) cm."""
+    return max(1, int(np.ceil(float(np.linalg.norm(b - a)) / (rng.uniform(*SCAN_STEP_CM) * k))))
+
+
+def scan_legs(pts: list[np.ndarray], t0: float, pauses: np.ndarray) -> tuple[list[Leg], float]:
+    """Saccades between consecutive points from t0, with ``pauses[i]`` after the i-th one (px, s)."""
     legs: list[Leg] = []
-    if towards_end:  # lay out backwards from the arrival
-        t = t_cover_end
-        for i in reversed(range(n)):
-            legs.insert(0, Leg("sac", t - sacs[i], t, pts[i], pts[i + 1]))
-            t -= sacs[i]
-            if i > 0:
-                legs.insert(0, Leg("fix", t - pauses[i], t, pts[i]))
-                t -= pauses[i]
-        legs.insert(0, Leg("fix", -10.0, t, pts[0]))
-        return legs, t_cover_end
-    t = t_start
-    for i in range(n):
-        legs.append(Leg("sac", t, t + sacs[i], pts[i], pts[i + 1]))
-        t += sacs[i]
-        legs.append(Leg("fix", t, t + pauses[i], pts[i + 1]))
-        t += pauses[i]
+    t = t0
+    for i in range(len(pts) - 1):
+        d = saccade_duration(pts[i], pts[i + 1])
+        legs.append(Leg("sac", t, t + d, pts[i], pts[i + 1]))
+        t += d
+        if i < len(pts) - 2:
+            legs.append(Leg("fix", t, t + pauses[i], pts[i + 1]))
+            t += pauses[i]
     return legs, t
+
+
+def sweep_to(rng, a: np.ndarray, b: np.ndarray, t_arrive: float, k: float, smooth: bool) -> list[Leg]:
+    """A sweep from a that reaches b at ``t_arrive``, at its own pace (G2); before it the gaze is on a."""
+    if smooth:
+        dur = float(np.linalg.norm(b - a)) / (rng.uniform(*SMOOTH_SPEED_CM_S) * k)
+        return [Leg("fix", -10.0, t_arrive - dur, a), Leg("lin", t_arrive - dur, t_arrive, a, b)]
+    pts = scan_points(rng, a, b, k, scan_steps(rng, a, b, k))
+    pauses = rng.uniform(*SCAN_PAUSE_S, len(pts))
+    legs, t_end = scan_legs(pts, 0.0, pauses)
+    shift = t_arrive - t_end
+    for leg in legs:
+        leg.t0, leg.t1 = leg.t0 + shift, leg.t1 + shift
+    return [Leg("fix", -10.0, legs[0].t0, a), *legs]
+
+
+def sweep_from(rng, a: np.ndarray, b: np.ndarray, t_leave: float, k: float, smooth: bool) -> list[Leg]:
+    """A sweep that leaves a at ``t_leave`` towards b, at its own pace, then rests on b (G3)."""
+    if smooth:
+        dur = float(np.linalg.norm(b - a)) / (rng.uniform(*SMOOTH_SPEED_CM_S) * k)
+        return [Leg("lin", t_leave, t_leave + dur, a, b), Leg("fix", t_leave + dur, 10.0, b)]
+    pts = scan_points(rng, a, b, k, scan_steps(rng, a, b, k))
+    legs, t_end = scan_legs(pts, t_leave, rng.uniform(*SCAN_PAUSE_S, len(pts)))
+    return [*legs, Leg("fix", t_end, 10.0, b)]
+
+
+def sweep_through(rng, a: np.ndarray, b: np.ndarray, t_start: float, t_arrive: float, k: float,
+                  smooth: bool) -> list[Leg]:
+    """A sweep from a that fills [t_start, t_arrive] and reaches b at its end (G4). Scanning: pauses
+    of U(80, 200) ms, the number of steps the one that fills the time best (steps >= 2 cm); the
+    pauses are then stretched or shrunk to fill it exactly (kept in 40-250 ms, the rest of the
+    time the gaze stays on a). Before the sweep the gaze is on a."""
+    span = t_arrive - t_start
+    if smooth:
+        return [Leg("fix", -10.0, t_start, a), Leg("lin", t_start, t_arrive, a, b)]
+    dist_cm = float(np.linalg.norm(b - a)) / k
+    pause = rng.uniform(*SCAN_PAUSE_S)
+    best = None
+    for n in range(1, max(1, int(dist_cm // 2.0)) + 1):
+        sac = n * saccade_duration(a, a + (b - a) / n)
+        miss = abs(sac + (n - 1) * pause - span)
+        if best is None or miss < best[1]:
+            best = (n, miss, sac)
+    n, _, sac = best
+    pts = scan_points(rng, a, b, k, n)
+    if n > 1:
+        jit = rng.uniform(0.7, 1.3, n - 1)
+        pauses = np.clip(jit / jit.sum() * (span - sac), 0.04, 0.25)
+    else:
+        pauses = np.zeros(0)
+    legs, t_end = scan_legs(pts, 0.0, pauses)
+    shift = t_arrive - t_end
+    for leg in legs:
+        leg.t0, leg.t1 = leg.t0 + shift, leg.t1 + shift
+    return [Leg("fix", -10.0, legs[0].t0, a), *legs]
 
 
 def arrive_legs(rng, a: np.ndarray, goal: np.ndarray, t0: float, gain: tuple[float, float],
                 corrective: bool) -> tuple[list[Leg], np.ndarray]:
-    """A primary saccade from a towards goal starting at t0 (undershoot/scatter), plus a corrective
-    saccade after 100-200 ms when the landing error exceeds 1 deg. Returns legs (the last one a
-    fixation to +10 s) and the final landing point."""
+    """A primary saccade from a towards goal starting at t0 (gain N(mean, sd), scatter 4 % of the
+    amplitude), plus a corrective saccade after 100-200 ms when the landing error exceeds 1 deg.
+    Returns legs (the last one a fixation to +10 s) and the final landing point."""
     amp = goal - a
     land = a + amp * rng.normal(*gain) + rng.normal(0.0, 0.04 * np.linalg.norm(amp), 2)
     d = saccade_duration(a, land)
@@ -304,34 +408,34 @@ def arrive_legs(rng, a: np.ndarray, goal: np.ndarray, t0: float, gain: tuple[flo
     return legs, land
 
 
-def plan(rng, pattern: str, T: float, tgt: np.ndarray, other: np.ndarray, k: float, smooth: bool
+def plan(rng, pattern: str, T: float, tgt: np.ndarray, far: np.ndarray, k: float, smooth: bool
          ) -> tuple[list[Leg], tuple[float, np.ndarray] | None, float | None]:
     """Gaze legs of one pattern over the window [0, T); G4 also returns (t_arrival, drift px/s);
     last, the time of the pattern's switch (arrival at or departure from the target), None for G1."""
     if pattern == "G1":
         return [Leg("fix", -10.0, 10.0, tgt)], None, None
     if pattern == "G2":
-        t_a = rng.uniform(0.25, 0.6) * T
-        sweep, _ = sweep_legs(rng, other, tgt, 0.0, t_a, k, smooth, towards_end=True)
-        last = sweep[-1]
-        pre, land_from = sweep[:-1], last.p0
+        t_a = rng.uniform(*G2_ARRIVAL) * T
+        sweep = sweep_to(rng, far, tgt, t_a, k, smooth)
         if smooth:
-            return sweep + [Leg("fix", last.t1, 10.0, tgt)], None, last.t1
-        arr, _ = arrive_legs(rng, land_from, tgt, last.t0, (0.93, 0.05), corrective=True)
-        return pre + arr, None, arr[0].t1
+            return sweep + [Leg("fix", t_a, 10.0, tgt)], None, t_a
+        last = sweep[-1]  # the last step becomes a primary saccade with undershoot (+ corrective)
+        arr, _ = arrive_legs(rng, last.p0, tgt, last.t0, (0.93, 0.05), corrective=True)
+        return sweep[:-1] + arr, None, arr[0].t1
     if pattern == "G3":
-        t_l = rng.uniform(0.4, 0.75) * T
-        sweep, t_end = sweep_legs(rng, tgt, other, t_l, T, k, smooth, towards_end=False)
-        rest = Leg("fix", t_end, 10.0, sweep[-1].p1 if smooth else sweep[-1].p0)
-        return [Leg("fix", -10.0, t_l, tgt)] + sweep + [rest], None, t_l + 0.02
-    t_a = rng.uniform(0.55, 0.9) * T
-    sweep, _ = sweep_legs(rng, other, tgt, 0.0, t_a, k, smooth, towards_end=True)
+        t_l = rng.uniform(*G3_DEPARTURE) * T
+        return [Leg("fix", -10.0, t_l, tgt)] + sweep_from(rng, tgt, far, t_l, k, smooth), None, t_l + 0.02
+    t_a = rng.uniform(*G4_ARRIVAL) * T
+    t_s = rng.uniform(*G4_START) * T
+    sweep = sweep_through(rng, far, tgt, t_s, t_a, k, smooth)
     last = sweep[-1]
     direction = (last.p1 - last.p0) / max(float(np.linalg.norm(last.p1 - last.p0)), 1e-9)
-    drift = direction * rng.uniform(0.0, 20.0) * k
+    drift = direction * rng.uniform(*G4_DRIFT_CM_S) * k
     if smooth:
-        return sweep + [Leg("fix", last.t1, 10.0, tgt)], (last.t1, drift), last.t1
-    arr, _ = arrive_legs(rng, last.p0, tgt, last.t0, (1.0, 0.1), corrective=False)
+        return sweep + [Leg("fix", t_a, 10.0, tgt)], (t_a, drift), t_a
+    land = tgt + direction * rng.uniform(*G4_OVERSHOOT_CM) * k + rng.normal(0.0, G4_LANDING_SD_CM * k, 2)
+    d = saccade_duration(last.p0, land)
+    arr = [Leg("sac", last.t0, last.t0 + d, last.p0, land), Leg("fix", last.t0 + d, 10.0, land)]
     return sweep[:-1] + arr, (arr[-1].t0, drift), arr[-1].t0
 
 
@@ -387,15 +491,9 @@ class Trial:
 
 
 def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, noise: dict,
-               smooth: bool) -> Trial:
-    """Draw one trial of a cell (scene "S1" or "S234")."""
-    while True:
-        rate = 10.0 if short else RATES[rng.integers(3)]
-        T = rng.uniform(0.2, 0.6)
-        times = rng.uniform(0, 1 / rate) + np.arange(0, int(T * rate) + 2) / rate
-        times = times[times < T]
-        if (times.size <= 3) == short and times.size >= 1:
-            break
+               sweep: str) -> Trial:
+    """Draw one trial of a cell (scene "S1" or "S234"; sweep "saccadic", "smooth" or "mixed")."""
+    smooth = sweep == "smooth" or (sweep == "mixed" and rng.uniform() < 0.5)
     objs = layout_s1() if scene == "S1" else layout_s234(rng)
     centre = np.mean([o.xy for o in objs], axis=0)
     cam, dist = random_camera(rng, np.array([centre[0], centre[1], 0.0]))
@@ -405,9 +503,15 @@ def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, 
     look = look_point(objs[target_obj], rng)
     k = cam.scale(look)
     tgt = cam.project(look)[0]
-    other = other_point(rng, objs, target_obj, cam)
-    for _ in range(100):  # redraw until the pattern shows in the samples (see the module docstring)
-        legs, tail, t_switch = plan(rng, pattern, T, tgt, other, k, smooth)
+    far = far_point(rng, objs, target_obj, cand_objs, cam)
+    while True:  # redraw until the pattern shows in the samples (see the module docstring)
+        rate = 10.0 if short else RATES[rng.integers(3)]
+        T = rng.uniform(*WORD_S)
+        times = rng.uniform(0, 1 / rate) + np.arange(0, int(T * rate) + 2) / rate
+        times = times[times < T]
+        if (times.size <= 3) != short or times.size < 1:
+            continue
+        legs, tail, t_switch = plan(rng, pattern, T, tgt, far, k, smooth)
         if t_switch is None or (times.min() < t_switch <= times.max()):
             break
     eye = sample(rng, legs, times, k, tail)
@@ -424,7 +528,7 @@ def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, 
 
 
 # --------------------------------------------------------------------------- evaluation
-def run_cells(trials: int, seed: int, noise: dict, smooth: bool, params: FusionParams,
+def run_cells(trials: int, seed: int, noise: dict, sweep: str, params: FusionParams,
               scenes: tuple[str, ...]) -> tuple[dict, dict, list[float]]:
     """Correct rates and answer rates per method and cell; also fixation errors (cm) of G1 samples."""
     methods = method_names()
@@ -435,7 +539,7 @@ def run_cells(trials: int, seed: int, noise: dict, smooth: bool, params: FusionP
         for pi, pattern in enumerate(PATTERNS):
             rng = np.random.default_rng([seed, wi, pi])
             for t in range(trials):
-                tr = make_trial(rng, scenes[t % len(scenes)], pattern, window == "short", noise, smooth)
+                tr = make_trial(rng, scenes[t % len(scenes)], pattern, window == "short", noise, sweep)
                 if pattern == "G1":
                     errors.extend((np.linalg.norm(tr.gaze - tr.look_px, axis=1) / tr.k).tolist())
                 p = params.with_scale(tr.px_per_cm)
@@ -456,7 +560,7 @@ def speed(seed: int, params: FusionParams, repeats: int = 200) -> dict[int, floa
     for n in (1, 2, 3, 5, 10, 20, 30):
         cases = []
         for _ in range(20):
-            tr = make_trial(rng, "S1", PATTERNS[rng.integers(4)], False, NOISE["paper"], False)
+            tr = make_trial(rng, "S1", PATTERNS[rng.integers(4)], False, NOISE["paper"], "mixed")
             g = np.resize(tr.gaze, (n, 2)) + rng.normal(0, 1.0, (n, 2))
             cases.append((g, tr.candidates, params.with_scale(tr.px_per_cm)))
         times = []
@@ -492,7 +596,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--json", action="store_true", help='print {"method": {"short": [...], "long": [...]}}')
     ap.add_argument("--noise", choices=sorted(NOISE), default="paper")
-    ap.add_argument("--sweep", choices=("saccadic", "smooth"), default="saccadic")
+    ap.add_argument("--sweep", choices=("mixed", "saccadic", "smooth"), default="mixed")
     ap.add_argument("--scene", choices=("all", "S1", "S234"), default="all",
                     help="all: the paper's four scenarios in turn (S1, then S2-S4 with the cup/fruit/plate layout)")
     ap.add_argument("--segment-choice", choices=("longest", "latest"), default="longest")
@@ -500,7 +604,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     params = FusionParams(segment_choice=args.segment_choice)
     scenes = ("S1", "S234", "S234", "S234") if args.scene == "all" else (args.scene,)
-    rates, cover, errors = run_cells(args.trials, args.seed, NOISE[args.noise], args.sweep == "smooth", params,
+    rates, cover, errors = run_cells(args.trials, args.seed, NOISE[args.noise], args.sweep, params,
                                      scenes)
     if args.json:
         print(json.dumps(rates))

@@ -32,7 +32,7 @@ Method = Callable[[np.ndarray, Sequence[Candidate], FusionParams], FilterResult]
 
 
 def _no_optics(g: np.ndarray, c: Sequence[Candidate], p: FusionParams) -> FilterResult:
-    return weighted_choice(g, c, exponential_weights(len(g), p.alpha_cap, p.alpha_slope))
+    return weighted_choice(g, c, exponential_weights(len(g), p.alpha_cap, p.alpha_slope, p.short_alpha))
 
 
 def _uniform(g: np.ndarray, c: Sequence[Candidate], p: FusionParams) -> FilterResult:

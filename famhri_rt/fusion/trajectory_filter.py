@@ -10,11 +10,12 @@ and the centres c_i of the detections of the target category:
 2. If a valid fixation on a candidate exists, choose
    i* = argmin_i ||o - c_i|| with o the winning fixation's MEC centre.
 3. Otherwise choose i* = argmin_i sum_n exp(alpha (n - N)) ||g_n - c_i||,
-   alpha = 0 if N = 2 else min(0.60, 0.1 N).
+   alpha = min(0.60, 0.1 N) for N > 3 (the paper), alpha = 0.6 for N = 2, 3
+   (the paper: 0 and 0.3; ``FusionParams.short_alpha``, see
+   :mod:`famhri_rt.fusion.weights`).
 
 N = 0 gives no answer; N = 1 and N = 2 skip step 1 (OPTICS needs MinPts = 3
-points) and use step 3 (N = 1: the centre closest to the one sample; N = 2:
-alpha = 0, the smallest sum of the two distances).
+points) and use step 3 (N = 1: the centre closest to the one sample).
 """
 
 from __future__ import annotations
@@ -74,4 +75,4 @@ def trajectory_filter(
     result = fixation_choice(g, candidates, p)
     if result.answered:
         return result
-    return weighted_choice(g, candidates, exponential_weights(g.shape[0], p.alpha_cap, p.alpha_slope))
+    return weighted_choice(g, candidates, exponential_weights(g.shape[0], p.alpha_cap, p.alpha_slope, p.short_alpha))

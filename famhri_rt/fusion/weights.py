@@ -11,7 +11,20 @@ makes the cost a weighted mean distance in px). The paper's weighting is
     w_n = exp(alpha (n - N)),  alpha = 0 if N = 2 else min(0.60, 0.1 N),
 
 a recency weighting whose decay grows with the window length and is capped.
-N = 1 gives the single sample. The ablation baselines are uniform (w_n = 1),
+N = 1 gives the single sample.
+
+Short windows (N = 2, 3) use ``short_alpha`` = 0.6 instead (the paper's cap;
+:func:`recency_alpha`). A short window is a word of 0.2-0.4 s seen at 10 Hz:
+its samples are 100 ms apart, so each is a different moment of the gaze's
+path, and a window that is a sweep (G4) has its first sample far from where
+the gaze is heading. With the paper's 0 (N = 2) and 0.3 (N = 3) that far
+sample weighs 0.50 and 0.24 of the cost, as much as or more than the arrival,
+and a sweep that starts on a look-alike (the other cup, a neighbouring pawn)
+goes to it: the samples along a path give every candidate on that path nearly
+the same distance sum, and only the recency factor breaks the tie. At 0.6 the
+last sample weighs 0.65 (N = 2) and 0.55 (N = 3); a window that fixated the
+target first (G3) still wins unless its last sample has gone most of the way
+to another candidate (at N = 2, 77 % of it; 50 % is last gaze). The ablation baselines are uniform (w_n = 1),
 linear (0.1 for the first sample rising to 0.49 for the last, then normalised)
 and last gaze (all weight on g_{N-1}).
 
@@ -27,6 +40,7 @@ import numpy as np
 
 __all__ = [
     "paper_alpha",
+    "recency_alpha",
     "exponential_weights",
     "uniform_weights",
     "linear_weights",
@@ -41,9 +55,16 @@ def paper_alpha(n: int, cap: float = 0.60, slope: float = 0.1) -> float:
     return 0.0 if n == 2 else min(cap, slope * n)
 
 
-def exponential_weights(n: int, cap: float = 0.60, slope: float = 0.1) -> np.ndarray:
+def recency_alpha(n: int, cap: float = 0.60, slope: float = 0.1, short: float | None = None) -> float:
+    """alpha for a window of n samples: ``short`` for n = 2, 3 when given, else the paper's."""
+    if short is not None and 2 <= n <= 3:
+        return short
+    return paper_alpha(n, cap, slope)
+
+
+def exponential_weights(n: int, cap: float = 0.60, slope: float = 0.1, short: float | None = None) -> np.ndarray:
     """w_n = exp(alpha (n - N)), n = 0..N-1, normalised to sum 1; shape (N,)."""
-    alpha = paper_alpha(n, cap, slope)
+    alpha = recency_alpha(n, cap, slope, short)
     w = np.exp(alpha * (np.arange(n) - n))
     return w / w.sum() if n else w
 

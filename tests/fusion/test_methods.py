@@ -73,14 +73,43 @@ def test_n1_every_method_but_optics_takes_the_nearest_centre(row) -> None:
 
 
 @pytest.mark.parametrize("seed", range(10))
-def test_n2_full_is_the_unweighted_sum(row, seed: int) -> None:
+def test_n2_full_is_the_recency_weighted_sum_with_alpha_0_6(row, seed: int) -> None:
     g = np.random.default_rng(seed).uniform([0.0, 200.0], [700.0, 400.0], (2, 2))
-    full, uni = run_method("full", g, row), run_method("uniform", g, row)
+    full = run_method("full", g, row)
+    w = np.exp(0.6 * (np.arange(2) - 2))
+    w /= w.sum()
+    expected = np.linalg.norm(g[None, :, :] - np.array([A, B, C])[:, None, :], axis=2) @ w
+    assert full.rule == "weighted" and full.costs == pytest.approx(expected)
+    assert full.index == int(np.argmin(expected))
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_n2_with_the_papers_alpha_is_the_unweighted_sum(row, seed: int) -> None:
+    g = np.random.default_rng(seed).uniform([0.0, 200.0], [700.0, 400.0], (2, 2))
+    paper = FusionParams(short_alpha=None)
+    full, uni = run_method("full", g, row, paper), run_method("uniform", g, row, paper)
     assert full.index == uni.index and full.costs == pytest.approx(uni.costs)
 
 
+def test_n2_sweep_from_a_look_alike_goes_to_where_it_arrives(row) -> None:
+    """G4 in two samples: the first on candidate a (the sweep's start), the last near b.
+    Unweighted (the paper's alpha = 0) the two distance sums tie up to the landing error;
+    the recency factor breaks the tie towards the arrival."""
+    g = pts(A, (352.0, 306.0))
+    assert run_method("full", g, row).index == 1
+    assert run_method("full", g, row, FusionParams(short_alpha=None)).index == 0
+
+
+def test_n2_gaze_leaving_the_target_keeps_it_until_most_of_the_way(row) -> None:
+    """G3 in two samples: on b, then on the way to c; b wins while the last sample has gone
+    less than 77 % of the way (1 + e^0.6) / (2 e^0.6)."""
+    assert run_method("full", pts(B, (340.0 + 0.70 * 240.0, 300.0)), row).index == 1
+    assert run_method("full", pts(B, (340.0 + 0.85 * 240.0, 300.0)), row).index == 2
+
+
 def test_n2_tie_goes_to_the_first_candidate(row) -> None:
-    assert run_method("full", pts(A, B), row).index == 0
+    mid = ((A[0] + B[0]) / 2, 300.0)
+    assert run_method("full", pts(mid, mid), row).index == 0
 
 
 def test_n3_compact_window_is_a_fixation(row) -> None:
@@ -88,12 +117,31 @@ def test_n3_compact_window_is_a_fixation(row) -> None:
     assert res.rule == "fixation" and res.index == 1
 
 
-def test_n3_spread_window_uses_alpha_0_3(row) -> None:
+def test_n3_spread_window_uses_alpha_0_6(row) -> None:
     res = run_method("full", pts(A, B, B), row)
     assert res.rule == "weighted" and res.index == 1
-    w = np.exp(0.3 * (np.arange(3) - 3))
+    w = np.exp(0.6 * (np.arange(3) - 3))
     w /= w.sum()
     assert res.costs[0] == pytest.approx(240.0 * (w[1] + w[2]))
+    paper = run_method("full", pts(A, B, B), row, FusionParams(short_alpha=None))
+    w = np.exp(0.3 * (np.arange(3) - 3))
+    w /= w.sum()
+    assert paper.costs[0] == pytest.approx(240.0 * (w[1] + w[2]))
+
+
+def test_n3_sweep_over_a_look_alike_goes_to_the_arrival(row) -> None:
+    """G4 in three samples: far, on a (a pause of the sweep), on b. The paper's alpha = 0.3
+    gives a (the middle sample weighs as much as the last); 0.6 gives b."""
+    g = pts((-150.0, 300.0), (105.0, 304.0), (343.0, 298.0))
+    assert run_method("full", g, row).index == 1
+    assert run_method("full", g, row, FusionParams(short_alpha=None)).index == 0
+
+
+def test_long_windows_keep_the_papers_alpha(row) -> None:
+    g = np.random.default_rng(3).uniform([0.0, 200.0], [700.0, 400.0], (5, 2))
+    a = run_method("no_optics", g, row)
+    b = run_method("no_optics", g, row, FusionParams(short_alpha=None))
+    assert a.costs == pytest.approx(b.costs)
 
 
 def test_empty_inputs_give_no_answer(row) -> None:

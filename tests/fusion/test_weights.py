@@ -10,6 +10,7 @@ from famhri_rt.fusion.weights import (
     last_weights,
     linear_weights,
     paper_alpha,
+    recency_alpha,
     uniform_weights,
     weighted_costs,
     weighted_median,
@@ -61,3 +62,14 @@ def test_weighted_median_minimises_the_weighted_distance_sum() -> None:
 
 def test_weighted_median_of_one_point_is_that_point() -> None:
     assert weighted_median(np.array([[3.0, 4.0]]), np.array([1.0])).tolist() == [3.0, 4.0]
+
+
+@pytest.mark.parametrize(("n", "alpha"), [(2, 0.6), (3, 0.6), (4, 0.4), (5, 0.5), (6, 0.6), (30, 0.6)])
+def test_recency_alpha_short_windows_use_short_alpha(n: int, alpha: float) -> None:
+    assert recency_alpha(n, short=0.6) == pytest.approx(alpha)
+    assert recency_alpha(n) == pytest.approx(paper_alpha(n))
+
+
+def test_short_alpha_weights() -> None:
+    assert exponential_weights(2, short=0.6) == pytest.approx([1 / (1 + np.exp(0.6)), np.exp(0.6) / (1 + np.exp(0.6))])
+    assert exponential_weights(2, short=None) == pytest.approx([0.5, 0.5])
