@@ -14,6 +14,13 @@ with the state at rest). The Cartesian checks bound the TCP speed ``|v|``
 proxy distance below ``d_min`` (m). Each violation is a :class:`Fault` carrying
 the joint index, the value and the limit; the first violated check per call is
 returned (the loop stops on any of them).
+
+Per tick the joint monitor first tests all four bounds at once: ``|x| <= b``
+on one ``(4, 7)`` array of ``q - q_c``, ``dq``, ``ddq``, ``dddq`` (``q_c`` the
+centre of the position range, its half-width tightened by ``1e-9`` rad so that
+this test never passes a command the joint-by-joint checks would flag; a NaN
+fails it). Only when it fails do the joint-by-joint checks run to name the
+first violation, exactly as before.
 """
 
 from __future__ import annotations
@@ -44,6 +51,14 @@ class JointMonitor:
     _dq_prev: np.ndarray | None = field(default=None, repr=False)
     _ddq_prev: np.ndarray | None = field(default=None, repr=False)
 
+    def __post_init__(self) -> None:
+        lim, s = self.limits, 1.0 + self.tol
+        lo, hi = lim.q_min - self.tol, lim.q_max + self.tol
+        self._centre = 0.5 * (lo + hi)
+        self._bound = np.stack([0.5 * (hi - lo) - 1e-9, lim.dq_max * s, lim.ddq_max * s, lim.dddq_max * s])
+        self._x = np.zeros_like(self._bound)
+        self._size = self._x.size
+
     def seed(self, dq: np.ndarray, ddq: np.ndarray | None = None) -> None:
         """Start from a known commanded velocity (and acceleration), e.g. at rest."""
         self._dq_prev = np.array(dq, dtype=float)
@@ -51,6 +66,24 @@ class JointMonitor:
 
     def check(self, tick: int, q: np.ndarray, dq: np.ndarray) -> Fault | None:
         """The first violation of this command, or ``None``; updates the history."""
+        prev = self._dq_prev
+        if prev is not None:
+            x, dt = self._x, self.dt
+            np.subtract(q, self._centre, out=x[0])
+            x[1] = dq
+            np.subtract(dq, prev, out=x[2])
+            x[2] /= dt
+            if self._ddq_prev is None:
+                x[3] = 0.0
+            else:
+                np.subtract(x[2], self._ddq_prev, out=x[3])
+                x[3] /= dt
+            if np.count_nonzero(np.abs(x) <= self._bound) == self._size:
+                self._dq_prev, self._ddq_prev = np.array(dq, dtype=float), x[2].copy()
+                return None
+        return self._check_each(tick, q, dq)
+
+    def _check_each(self, tick: int, q: np.ndarray, dq: np.ndarray) -> Fault | None:
         lim, s = self.limits, 1.0 + self.tol
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(dq))):
             return Fault(FLT512_NON_FINITE, tick, {})
@@ -78,7 +111,7 @@ class JointMonitor:
 
 def check_cartesian_speed(tick: int, v: np.ndarray, v_max: float) -> Fault | None:
     """FLT505 when the TCP speed ``|v|`` (m/s) exceeds ``v_max``."""
-    speed = math.sqrt(float(v @ v))
+    speed = math.sqrt(v.dot(v))
     if speed > v_max * (1.0 + 1e-6):
         return Fault(FLT505_CARTESIAN_SPEED, tick, {"value": speed, "limit": v_max})
     return None
@@ -86,8 +119,8 @@ def check_cartesian_speed(tick: int, v: np.ndarray, v_max: float) -> Fault | Non
 
 def check_workspace(tick: int, p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Fault | None:
     """FLT506 when the TCP position ``p`` (m) leaves the box ``[lo, hi]``."""
-    out = np.flatnonzero((p < lo) | (p > hi))
-    if out.size:
+    if any(v < a or v > b for v, a, b in zip(p.tolist(), lo.tolist(), hi.tolist())):
+        out = np.flatnonzero((p < lo) | (p > hi))
         a = int(out[0])
         return Fault(FLT506_WORKSPACE, tick, {"axis": float(a), "value": float(p[a]),
                                               "min": float(lo[a]), "max": float(hi[a])})

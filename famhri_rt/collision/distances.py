@@ -2,19 +2,49 @@
 
 Pairs: every capsule against every obstacle (the table only against bodies
 above ``panda_link1``, which stands on it), and the self pairs of
-:func:`self_collision_pairs`. A pair is sent to FCL only when a cheap lower
-bound of its distance, computed in numpy for all capsules at once, is below the
-influence distance: for an object, the distance from its bounding-sphere
-centre to the capsule's axis segment minus both radii; for the table, the
-capsule's lowest point ``min(a_z, b_z) - r`` above its top; for a self pair,
-the gap between the two capsules' bounding spheres. Each is a lower bound of
-the true distance, so no pair within the influence distance is missed. FCL runs with signed distance enabled, so penetration gives
-``d < 0`` instead of FCL's default ``-1``.
+:func:`self_collision_pairs`. Each tick FCL computes the distance of every pair
+whose *lower bound* ``L`` is below the influence distance ``d_i``; the bounds
+are exact (never above the true distance), so no pair within ``d_i`` is
+missed, and every reported distance is FCL's.
+
+The bounds are kept per pair and advanced conservatively, all pairs at once in
+numpy. A capsule whose segment end points move by ``da``, ``db`` moves every
+one of its points by at most ``m = max(|da|, |db|)`` (the displacement is
+affine along the segment), so between two ticks a pair's distance drops by at
+most ``m_a + m_b`` (``m = 0`` for an obstacle, which is fixed until the next
+scene):
+
+    L_{k+1} = L_k - m_a - m_b,
+
+and after an FCL call ``L = d - 5 mm``: FCL's GJK distances are not exact,
+and for capsules run up to 1.4 mm above the true distance (measured on 14,000
+random capsule pairs against the exact segment distance; 0.3 mm for
+capsule-box), so FCL's value itself is not a lower bound. The same margin is
+taken off the numpy bounds. A pair whose FCL distance is within 5 mm above
+``d_i`` is therefore asked again each tick. When the
+obstacle list is refreshed (a new scene), an obstacle of the same id and shape
+keeps its pairs' bounds, less how far it moved
+(:meth:`~.obstacles.Obstacle.displacement_to`); any other obstacle's pairs
+start from cheap exact bounds at the current pose: for an object, the distance from its bounding-sphere
+centre to the capsule's axis segment minus both radii
+(:func:`~.segments.point_segment_distance_sq`); for the table, the capsule's
+lowest point ``min(a_z, b_z) - r`` above its top. Self pairs start from the
+distance of the two axis segments minus both radii
+(:func:`~.segments.segment_distance`, their exact capsule distance). FCL runs
+with signed distance enabled, so penetration gives ``d < 0`` instead of FCL's
+default ``-1``.
 
 Each result carries the witness points (base frame, m) and the unit normal
 ``n`` pointing from the other body to the robot point, ``n = sign(d) (p_r - p_o)
-/ |p_r - p_o|``, and converts into a :class:`CollisionRow` for the dampers with
-the point Jacobians of :meth:`PandaKinematics.point_jacobian`.
+/ |p_r - p_o|`` (the centres' difference when the points coincide). The
+per-tick path (:meth:`DistanceField.measure`) fills preallocated arrays
+(:class:`WitnessArrays`) with no per-pair objects besides FCL's own result;
+:meth:`DistanceField.damper_rows` turns the closest of them into the rows
+``J_n = n^T (J_a - J_b)`` the QP uses, all at once from the world-frame joint
+Jacobian (:meth:`PandaKinematics.world_jacobian`): for a point ``p`` on the
+body of joint ``j``, column ``i <= j`` of ``n^T J_p`` is ``n.v_i + (p x n).w_i``.
+:meth:`DistanceField.witnesses` and :meth:`DistanceField.rows` give the same
+results as :class:`Witness` and :class:`CollisionRow` objects.
 """
 
 from __future__ import annotations
@@ -29,11 +59,14 @@ import numpy as np
 from famhri_rt.collision.obstacles import Obstacle
 from famhri_rt.collision.posed import CapsulePoser, PosedCapsules
 from famhri_rt.collision.proxies import LinkProxy, srdf_disabled_pairs
-from famhri_rt.ik.dampers import CollisionRow
+from famhri_rt.collision.segments import point_segment_distance_sq, segment_distance
+from famhri_rt.collision.witnesses import WitnessArrays, unit_normals
+from famhri_rt.ik.dampers import CollisionRow, DamperRows
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.kinematics.so3 import cross
 
 ON_TABLE = frozenset({"panda_link0", "panda_link1"})
+FCL_TOLERANCE = 5e-3  # m: FCL's GJK capsule distances run up to 1.4 mm above the exact ones (module doc)
 
 
 @dataclass(frozen=True)
@@ -94,6 +127,22 @@ def _fcl_pair(o1: fcl.CollisionObject, o2: fcl.CollisionObject) -> tuple[float, 
     return float(d), np.asarray(res.nearest_points[0]), np.asarray(res.nearest_points[1])
 
 
+@dataclass
+class _Pairs:
+    """Every pair of one obstacle list and ``exclude``: capsule-object, capsule-table, then self pairs."""
+
+    source: list[Obstacle]
+    exclude: frozenset[str]
+    robot: np.ndarray  # (n_pairs,) robot capsule of each pair
+    other: np.ndarray  # (n_pairs,) other capsule, -1 for an obstacle
+    robot_list: list[int]
+    other_list: list[int]
+    obstacles: list[Obstacle | None]  # the obstacle of each pair (None for a self pair)
+    bound: np.ndarray  # (n_pairs,) lower bounds L (m)
+    n_obstacle_pairs: int
+    blocks: dict[str, tuple[Obstacle, int, int]]  # obstacle id -> (obstacle, first pair, end)
+
+
 class DistanceField:
     """Distances of the posed capsules to obstacles and between links, each tick."""
 
@@ -108,60 +157,181 @@ class DistanceField:
         self._pi = np.array([i for i, _ in self.self_pairs], dtype=int)
         self._pj = np.array([j for _, j in self.self_pairs], dtype=int)
         pc = self.poser.pose()
-        self._caps = [_capsule_object(pc, i) for i in range(len(pc.names))]
-        self._len2 = np.maximum(np.einsum("ij,ij->i", pc.b - pc.a, pc.b - pc.a), 1e-18)
-        self._above_table = np.array([n not in ON_TABLE for n in pc.names])
+        n = len(pc.names)
+        self._caps = [_capsule_object(pc, i) for i in range(n)]
+        self._inv_len2 = 1.0 / np.maximum(np.einsum("ij,ij->i", pc.b - pc.a, pc.b - pc.a), 1e-18)
+        self._above_table = np.array([nm not in ON_TABLE for nm in pc.names])
+        self._self_radii = (self.poser.radius[self._pi] + self.poser.radius[self._pj]).tolist()
+        self._self_bound = np.zeros(len(self.self_pairs))
+        self._prev_ends = np.zeros((n, 2, 3))
+        self._motion = np.zeros(n + 1)  # per capsule, and 0 for the static obstacles (index n)
+        self._delta = np.zeros((n, 2, 3))
+        self._delta_rows = self._delta.reshape(2 * n, 3)
+        self._d2 = np.zeros(2 * n)
+        self._d2_a, self._d2_b = self._d2[0::2], self._d2[1::2]
+        self._m_caps = self._motion[:-1]
+        self._fresh = True
+        # Jacobian column masks: row k keeps the joints that move body k; row n (static obstacles) keeps none
+        self._mask = np.zeros((n + 1, kin.nq))
+        for k, j in enumerate(self.poser.joint):
+            self._mask[k, :j] = 1.0
+        # M_a - M_b for every robot capsule a and other body b (b = -1: a static obstacle, mask 0)
+        self._mask_diff = self._mask[:n, None, :] - self._mask[None, :, :]
+        self.arrays = WitnessArrays.empty(n * 8 + len(self.self_pairs))
+        self._pairs: _Pairs | None = None
+        self._res = fcl.DistanceResult()
+        self._xbuf = np.zeros((0, 6))
+
+    # -- the per-tick path ------------------------------------------------------------------
+
+    def _build_pairs(self, obstacles: list[Obstacle], exclude: frozenset[str]) -> _Pairs:
+        """New pairs: obstacle bounds carried over or fresh, self bounds carried over (module doc)."""
+        poser, n = self.poser, len(self.poser.names)
+        old = self._pairs
+        blocks_old = old.blocks if old is not None else {}
+        objs = [ob for ob in obstacles if ob.id not in exclude and not ob.is_table]
+        tables = [ob for ob in obstacles if ob.is_table and ob.id not in exclude]
+        above = np.flatnonzero(self._above_table)
+        caps: list[int] = []
+        others: list[Obstacle | None] = []
+        bounds: list[np.ndarray] = []
+        blocks: dict[str, tuple[Obstacle, int, int]] = {}
+        fresh_objs = []
+        for ob in objs + tables:
+            idx = above if ob.is_table else np.arange(n)
+            prev = blocks_old.get(ob.id)
+            if prev is not None and prev[2] - prev[1] == len(idx):
+                moved = prev[0].displacement_to(ob)
+                if math.isfinite(moved):
+                    bounds.append(old.bound[prev[1]:prev[2]] - moved)  # type: ignore[union-attr]
+                elif ob.is_table:
+                    bounds.append(self._table_bounds(ob, idx))
+                else:
+                    fresh_objs.append((len(bounds), ob))
+                    bounds.append(np.empty(0))
+            elif ob.is_table:
+                bounds.append(self._table_bounds(ob, idx))
+            else:
+                fresh_objs.append((len(bounds), ob))
+                bounds.append(np.empty(0))
+            blocks[ob.id] = (ob, len(caps), len(caps) + len(idx))
+            caps.extend(idx.tolist())
+            others.extend([ob] * len(idx))
+        if fresh_objs:
+            centres = np.array([ob.centre for _, ob in fresh_objs])
+            radii = np.array([ob.radius for _, ob in fresh_objs])
+            axis = np.sqrt(point_segment_distance_sq(centres, poser.a, poser.axis, self._inv_len2))
+            fresh = axis - radii[:, None] - poser.radius[None, :] - FCL_TOLERANCE
+            for (slot, _), row in zip(fresh_objs, fresh):
+                bounds[slot] = row
+        n_obs = len(caps)
+        bounds.append(old.bound[old.n_obstacle_pairs:] if old is not None else self._self_bound)
+        robot = caps + self._pi.tolist()
+        other = [-1] * n_obs + self._pj.tolist()
+        self._pairs = _Pairs(obstacles, exclude, np.array(robot), np.array(other), robot, other,
+                             others + [None] * len(self.self_pairs), np.concatenate(bounds), n_obs, blocks)
+        self.arrays.reserve(len(robot))
+        return self._pairs
+
+    def _table_bounds(self, ob: Obstacle, idx: np.ndarray) -> np.ndarray:
+        """Lowest point of each capsule ``idx`` above the table's top, less the margin (m)."""
+        poser = self.poser
+        low = np.minimum(poser.a[idx, 2], poser.b[idx, 2]) - poser.radius[idx]
+        return low - (float(ob.centre[2]) + 0.01) - FCL_TOLERANCE
+
+    def measure(self, obstacles: list[Obstacle], gripper_width: float = 0.08,
+                exclude: frozenset[str] = frozenset()) -> WitnessArrays:
+        """All pairs within the influence distance at the configuration of the last
+        ``kin.update``, into :attr:`arrays` (overwritten by the next call); obstacles whose
+        id is in ``exclude`` (held object, target on the final approach) are skipped."""
+        poser, infl, caps = self.poser, self.influence, self._caps
+        poser.pose_into(gripper_width)
+        ends, motion = poser._ends, self._motion
+        pairs = self._pairs
+        if self._fresh:
+            A, B = poser.a.tolist(), poser.b.tolist()
+            self._self_bound[:] = [segment_distance(A[i], B[i], A[j], B[j]) - r - FCL_TOLERANCE
+                                   for (i, j), r in zip(self.self_pairs, self._self_radii)]
+            self._fresh = False
+            pairs = None
+        else:
+            np.subtract(ends, self._prev_ends, out=self._delta)
+            np.einsum("ij,ij->i", self._delta_rows, self._delta_rows, out=self._d2)
+            np.maximum(self._d2_a, self._d2_b, out=self._m_caps)
+            np.sqrt(self._m_caps, out=self._m_caps)
+            if pairs is not None:
+                pairs.bound -= motion.take(pairs.robot) + motion.take(pairs.other)
+        self._prev_ends[:] = ends
+        if pairs is None or pairs.source is not obstacles or pairs.exclude != exclude:
+            pairs = self._build_pairs(obstacles, exclude)  # fresh obstacle bounds, self bounds already advanced
+        out = self.arrays
+        out.clear()
+        res, req, dist, tol = self._res, _REQUEST, fcl.distance, FCL_TOLERANCE
+        placed = 0
+        centre, bound, names = poser.centre, pairs.bound, poser.names
+        for k in (bound < infl).nonzero()[0].tolist():
+            i, j, ob = pairs.robot_list[k], pairs.other_list[k], pairs.obstacles[k]
+            if not placed >> i & 1:
+                poser.place(caps[i], i)
+                placed |= 1 << i
+            if j >= 0 and not placed >> j & 1:
+                poser.place(caps[j], j)
+                placed |= 1 << j
+            res.min_distance = math.inf
+            d = dist(caps[i], caps[j] if ob is None else ob.obj, req, res)
+            bound[k] = d - tol
+            if d < infl:
+                if ob is None:
+                    out.add(d, res.nearest_points[0], res.nearest_points[1], i, j, names[j], centre[j].copy())
+                else:
+                    out.add(d, res.nearest_points[0], res.nearest_points[1], i, -1, ob.id, ob.centre)
+        out.flush()
+        return out
+
+    def damper_rows(self, w: WitnessArrays, max_rows: int, out: DamperRows) -> DamperRows:
+        """The damper rows of the ``max_rows`` closest witnesses into ``out`` (closest first).
+
+        ``J_n = n^T (J_a(p_a) - J_b(p_b))`` for all of them at once. With the
+        world-frame joint Jacobian ``[v; w]`` (6x7), column ``c`` of ``n^T J_p``
+        is ``n.v_c + (p x n).w_c`` when joint ``c`` moves the point's body, else
+        0. For a joint that moves both bodies of a self pair the two terms differ
+        by ``((p_a - p_b) x n).w_c = 0``, since ``n`` is parallel to
+        ``p_a - p_b``; so ``J_n = (n.v_c + (p_a x n).w_c) (M_a - M_b)_c`` with
+        the 0/1 masks ``M`` of the joints that move each body (``M_b = 0`` for a
+        static obstacle): one cross product per row. The normals are computed
+        here, for the rows taken, as in :func:`~.witnesses.unit_normals`.
+        """
+        k = min(w.count, max_rows, out.capacity)
+        out.count = k
+        if k == 0:
+            return out
+        if self._xbuf.shape[0] < k:
+            self._xbuf = np.zeros((k, 6))
+        X = self._xbuf[:k]
+        N, P, dist = X[:, :3], w.p_robot[:k], w.distance[:k]  # the witnesses are sorted, closest first
+        np.subtract(P, w.p_other[:k], out=N)
+        norm = np.sqrt(np.einsum("ij,ij->i", N, N))
+        if norm.min() < 1e-9:
+            unit_normals(w, self.poser.centre)
+            N[:] = w.normal[:k]
+        else:
+            N /= np.copysign(norm, dist)[:, None]
+        _cross_rows(P, N, X[:, 3:])
+        np.multiply(X @ self.kin.world_jacobian(), self._mask_diff[w.robot[:k], w.other[:k]], out=out.rate[:k])
+        out.distance[:k] = dist
+        return out
+
+    # -- object views (tests, diagnostics) --------------------------------------------------
 
     def witnesses(self, obstacles: list[Obstacle], gripper_width: float = 0.08,
                   exclude: frozenset[str] = frozenset()) -> list[Witness]:
-        """All pairs within the influence distance at the configuration of the last
-        ``kin.update``; obstacles whose id is in ``exclude`` (held object, target on
-        the final approach) are skipped."""
-        pc = self.poser.pose(gripper_width)
-        out: list[Witness] = []
-        placed: set[int] = set()
-
-        def cap(i: int) -> fcl.CollisionObject:
-            if i not in placed:
-                R, t = self.poser.fcl_placement(i, gripper_width)
-                self._caps[i].setTransform(fcl.Transform(R, t))
-                placed.add(i)
-            return self._caps[i]
-
-        low = np.minimum(pc.a[:, 2], pc.b[:, 2]) - pc.radius
-        objs = [ob for ob in obstacles if ob.id not in exclude and not ob.is_table]
-        if objs:
-            # distance from each obstacle's bounding-sphere centre to each capsule axis, all at once (n_obs, n_caps)
-            c = np.array([ob.centre for ob in objs])
-            r = np.array([ob.radius for ob in objs])
-            d_ab = pc.b - pc.a
-            t = np.clip(np.einsum("okj,kj->ok", c[:, None, :] - pc.a[None], d_ab) / self._len2, 0.0, 1.0)
-            foot = pc.a[None] + t[..., None] * d_ab[None]
-            gap = np.sqrt(np.einsum("okj,okj->ok", foot - c[:, None, :], foot - c[:, None, :])) - pc.radius[None] - r[:, None]
-            for o_idx, i in zip(*np.nonzero(gap < self.influence)):
-                ob = objs[o_idx]
-                d, p_r, p_o = _fcl_pair(cap(i), ob.obj)
-                if d < self.influence:
-                    out.append(Witness(pc.names[i], ob.id, d, p_r, p_o, _normal(d, p_r, p_o, pc.centre[i] - ob.centre),
-                                       pc.frame_ids[i], None))
-        for ob in obstacles:
-            if not ob.is_table or ob.id in exclude:
-                continue
-            top = ob.centre[2] + 0.01
-            for i in np.flatnonzero((low - top < self.influence) & self._above_table).tolist():
-                d, p_r, p_o = _fcl_pair(cap(i), ob.obj)
-                if d < self.influence:
-                    out.append(Witness(pc.names[i], ob.id, d, p_r, p_o, _normal(d, p_r, p_o, pc.centre[i] - ob.centre),
-                                       pc.frame_ids[i], None))
-        gaps = (np.linalg.norm(pc.centre[self._pi] - pc.centre[self._pj], axis=1)
-                - pc.sphere_radius[self._pi] - pc.sphere_radius[self._pj])
-        for k in np.flatnonzero(gaps < self.influence).tolist():
-            i, j = self.self_pairs[k]
-            d, p_i, p_j = _fcl_pair(cap(i), cap(j))
-            if d < self.influence:
-                out.append(Witness(pc.names[i], pc.names[j], d, p_i, p_j, _normal(d, p_i, p_j, pc.centre[i] - pc.centre[j]),
-                                   pc.frame_ids[i], pc.frame_ids[j]))
-        return out
+        """:meth:`measure` as a list of :class:`Witness`, closest first."""
+        w = self.measure(obstacles, gripper_width, exclude)
+        unit_normals(w, self.poser.centre)
+        names, fids = self.poser.names, self.poser.frame_ids
+        return [Witness(names[w.robot[k]], w.other_id[k], float(w.distance[k]), w.p_robot[k].copy(),
+                        w.p_other[k].copy(), w.normal[k].copy(), fids[w.robot[k]],
+                        None if w.other[k] < 0 else fids[w.other[k]]) for k in range(w.count)]
 
     def rows(self, witnesses: list[Witness]) -> list[CollisionRow]:
         """Damper rows (distance, normal, point Jacobians) of the witnesses."""
@@ -173,14 +343,16 @@ class DistanceField:
         return rows
 
 
-def _normal(d: float, p_r: np.ndarray, p_o: np.ndarray, fallback: np.ndarray) -> np.ndarray:
-    v = (p_r - p_o) * (1.0 if d >= 0.0 else -1.0)
-    n = float(np.linalg.norm(v))
-    if n < 1e-9:
-        v, n = fallback, float(np.linalg.norm(fallback))
-    return v / n if n > 1e-12 else np.array([0.0, 0.0, 1.0])
+_I1, _I2 = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 
-def minimum_distance(witnesses: list[Witness]) -> float:
+def _cross_rows(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """Row-wise ``a x b`` of (k, 3) arrays into ``out``: ``a_(i+1) b_(i+2) - a_(i+2) b_(i+1)``."""
+    np.subtract(a.take(_I1, axis=1) * b.take(_I2, axis=1), a.take(_I2, axis=1) * b.take(_I1, axis=1), out=out)
+
+
+def minimum_distance(witnesses: list[Witness] | WitnessArrays) -> float:
     """Smallest distance (m) among the witnesses, ``inf`` when none is near."""
+    if isinstance(witnesses, WitnessArrays):
+        return witnesses.minimum()
     return min((w.distance for w in witnesses), default=float("inf"))

@@ -6,7 +6,8 @@ centred at ``position`` and turned by ``yaw`` (rad) about +z. FCL's box is
 centred and its cylinder is centred with its axis along z, so both map directly.
 The table is a thin box (``thickness`` m) whose top face is at
 ``table_height``, large enough to cover the workspace. Each obstacle carries a
-bounding sphere (centre, radius in m) for the prefilter.
+bounding sphere (centre, radius in m) for the prefilter, and its shape, size
+and yaw, so that a later scene can tell how far the same obstacle moved.
 """
 
 from __future__ import annotations
@@ -24,13 +25,28 @@ TABLE_ID = "__table__"
 
 @dataclass(frozen=True)
 class Obstacle:
-    """An FCL object with its id, bounding sphere and whether it is the table."""
+    """An FCL object with its id, bounding sphere and whether it is the table.
+
+    ``geometry`` (shape and size, m) and ``yaw`` (rad) describe its placement
+    beyond the centre; ``()`` when unknown.
+    """
 
     id: str
     obj: fcl.CollisionObject
     centre: np.ndarray
     radius: float
     is_table: bool = False
+    geometry: tuple = ()
+    yaw: float = 0.0
+
+    def displacement_to(self, other: Obstacle) -> float:
+        """Largest distance (m) any point of this obstacle moves to become ``other``, or
+        ``inf`` when they are not the same shape: ``|c' - c| + 2 |sin(dyaw / 2)| R``
+        for a turn about the vertical through the centre (``R`` the bounding radius)."""
+        if not self.geometry or self.geometry != other.geometry or self.is_table != other.is_table:
+            return math.inf
+        d = other.centre - self.centre
+        return math.sqrt(float(d @ d)) + 2.0 * abs(math.sin(0.5 * (other.yaw - self.yaw))) * self.radius
 
 
 def _yaw(yaw: float) -> np.ndarray:
@@ -48,7 +64,8 @@ def object_obstacle(o: SceneObject) -> Obstacle:
         geom = fcl.Box(sx, sy, sz)
         radius = 0.5 * math.sqrt(sx * sx + sy * sy + sz * sz)
     p = np.asarray(o.position, dtype=float)
-    return Obstacle(o.id, fcl.CollisionObject(geom, fcl.Transform(_yaw(o.yaw), p)), p, radius)
+    return Obstacle(o.id, fcl.CollisionObject(geom, fcl.Transform(_yaw(o.yaw), p)), p, radius,
+                    geometry=(o.shape, *map(float, o.size)), yaw=float(o.yaw))
 
 
 def table_obstacle(height: float, half_extent: float = 1.5, thickness: float = 0.02) -> Obstacle:
@@ -56,7 +73,8 @@ def table_obstacle(height: float, half_extent: float = 1.5, thickness: float = 0
     p = np.array([0.0, 0.0, height - thickness / 2.0])
     geom = fcl.Box(2.0 * half_extent, 2.0 * half_extent, thickness)
     return Obstacle(TABLE_ID, fcl.CollisionObject(geom, fcl.Transform(np.eye(3), p)), p,
-                    math.sqrt(2.0) * half_extent + thickness, is_table=True)
+                    math.sqrt(2.0) * half_extent + thickness, is_table=True,
+                    geometry=("table", float(half_extent), float(thickness)))
 
 
 def scene_obstacles(scene: Scene, exclude: frozenset[str] = frozenset()) -> list[Obstacle]:

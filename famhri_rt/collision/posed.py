@@ -5,14 +5,27 @@ its frame, the world segment is ``[R a' + t, R b' + t]`` with ``a' = a`` (or
 ``a + sign * w/2 * e_y`` for a finger at opening ``w``). The bounding sphere
 (centre = the segment midpoint, radius = half length + capsule radius) feeds
 the cheap prefilter of :mod:`famhri_rt.collision.distances`.
+
+Every body is rigidly attached to a joint ``j`` (``panda_link0`` to the
+universe, the hand and fingers to joint 7), so the end points are stored once
+in their joint's frame, ``a^J = jMf a'``, and posed from the joint placements
+``oMi[j]`` alone. Pinocchio keeps ``data.oMi`` as one contiguous array of
+``SE3`` (a column-major rotation followed by the translation, 12 doubles
+each), so the poser reads it through a single strided ``(n_joints, 4, 3)``
+view ``G_j = [R_j^T; t_j^T]``: a homogeneous row ``[p^T 1]`` maps to
+``[p^T 1] G_j = (R_j p + t_j)^T``, and all end points of all capsules come out
+of one batched product ``[a^J 1; b^J 1; m^J 1] G_j`` (``m`` the midpoint, the
+FCL frame's origin), with no per-joint Python call.
+The layout is checked against ``oMi[j]`` at construction; a model whose data
+does not match falls back to copying the placements joint by joint.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import fcl
 import numpy as np
-
 import pinocchio as pin
 
 from famhri_rt.collision.proxies import LinkProxy
@@ -45,8 +58,28 @@ class PosedCapsules:
     sphere_radius: np.ndarray
 
 
+def _joint_placements_view(kin: PandaKinematics) -> np.ndarray | None:
+    """A live ``(njoints, 4, 3)`` view ``[R_j^T; t_j^T]`` of ``data.oMi``, or ``None``
+    when the memory layout is not the expected one."""
+    oMi = kin.data.oMi
+    n = len(oMi)
+    R0 = oMi[0].rotation
+    if R0.dtype != np.float64 or R0.strides != (8, 24):
+        return None
+    base = R0.__array_interface__["data"][0]
+    for j in range(n):
+        if (oMi[j].rotation.__array_interface__["data"][0] != base + 96 * j
+                or oMi[j].translation.__array_interface__["data"][0] != base + 96 * j + 72):
+            return None
+    G = np.lib.stride_tricks.as_strided(R0, shape=(n, 4, 3), strides=(96, 24, 8), writeable=False)
+    for j in range(n):  # the view must read what Pinocchio reports
+        if not (np.array_equal(G[j, :3].T, oMi[j].rotation) and np.array_equal(G[j, 3], oMi[j].translation)):
+            return None
+    return G
+
+
 class CapsulePoser:
-    """Poses a fixed set of proxies; call :meth:`pose` after ``kin.update(q)``."""
+    """Poses a fixed set of proxies; call :meth:`pose` (or :meth:`pose_into`) after ``kin.update(q)``."""
 
     def __init__(self, kin: PandaKinematics, proxies: tuple[LinkProxy, ...]) -> None:
         self.kin = kin
@@ -57,24 +90,76 @@ class CapsulePoser:
         self._sign = np.array([p.finger_sign for p in proxies])
         self.radius = np.array([p.capsule.radius for p in proxies])
         self._local = [capsule_frame(p.capsule.a, p.capsule.b) for p in proxies]
+        n = len(proxies)
+        frames = [kin.model.frames[f] for f in self.frame_ids]
+        #: parent joint of each body (0 = universe), the index into the joint placements
+        self.joint = np.array([int(f.parentJoint) for f in frames])
+        jMf = [f.placement for f in frames]
+        # end points and midpoint [x y z 1] in the joint frame at a zero opening, and the finger axis (hand y) there
+        self._P0 = np.ones((n, 3, 4))
+        self._P0[:, 0, :3] = [M.act(a) for M, a in zip(jMf, self._a)]
+        self._P0[:, 1, :3] = [M.act(b) for M, b in zip(jMf, self._b)]
+        self._P0[:, 2, :3] = 0.5 * (self._P0[:, 0, :3] + self._P0[:, 1, :3])
+        self._ey = np.array([M.rotation[:, 1] for M in jMf])
+        #: rotation of each FCL capsule frame relative to its joint frame
+        self.local_rotation = np.array([M.rotation @ L.rotation for M, L in zip(jMf, self._local)])
+        self._P = self._P0.copy()
+        self._width = 0.0
+        self._G = _joint_placements_view(kin)
+        self._Gcopy = np.zeros((len(kin.data.oMi), 4, 3))
+        self._Gsel = np.zeros((n, 4, 3))
+        self._points = np.zeros((n, 3, 3))
+        #: posed end points ``a``, ``b`` and midpoints (views into one buffer, m, base frame)
+        self.a, self.b, self.centre = self._points[:, 0], self._points[:, 1], self._points[:, 2]
+        self._ends = self._points[:, :2]
+        self.half_length = 0.5 * np.linalg.norm(self._b - self._a, axis=1)
+        self.sphere_radius = self.half_length + self.radius
+
+    def _set_width(self, gripper_width: float) -> None:
+        if gripper_width != self._width:
+            shift = (0.5 * gripper_width * self._sign)[:, None] * self._ey
+            self._P[:, :, :3] = self._P0[:, :, :3] + shift[:, None, :]
+            self._width = gripper_width
+
+    def placements(self) -> np.ndarray:
+        """The joint placements ``[R_j^T; t_j^T]`` (njoints, 4, 3) of the last update."""
+        if self._G is not None:
+            return self._G
+        G = self._Gcopy
+        for j, M in enumerate(self.kin.data.oMi):
+            G[j, :3] = M.rotation.T
+            G[j, 3] = M.translation
+        return G
+
+    def pose_into(self, gripper_width: float = 0.08) -> None:
+        """Fill :attr:`a`, :attr:`b` and :attr:`centre` in place (m, base frame): one batched product."""
+        if gripper_width != self._width:
+            self._set_width(gripper_width)
+        self.placements().take(self.joint, axis=0, out=self._Gsel)
+        np.matmul(self._P, self._Gsel, out=self._points)
+
+    @property
+    def axis(self) -> np.ndarray:
+        """Axis vectors ``b - a`` (n, 3) of the last pose (m)."""
+        return self.b - self.a
+
+    def place(self, obj: fcl.CollisionObject, i: int) -> None:
+        """Set ``obj`` (capsule ``i``'s FCL object) to its pose of the last :meth:`pose_into`."""
+        obj.setRotation(np.dot(self._Gsel[i, :3].T, self.local_rotation[i]))
+        obj.setTranslation(self.centre[i])
+
+    def fcl_rotation(self, i: int) -> np.ndarray:
+        """Rotation (3x3) of capsule ``i``'s FCL frame in the base frame, after :meth:`pose_into`."""
+        G = self.placements()[self.joint[i]]
+        return G[:3].T @ self.local_rotation[i]
 
     def fcl_placement(self, i: int, gripper_width: float = 0.08) -> tuple[np.ndarray, np.ndarray]:
         """Rotation and translation of capsule ``i``'s FCL frame in the base frame."""
-        M = self.kin.data.oMf[self.frame_ids[i]] * self._local[i]
-        if self._sign[i] != 0.0:
-            R0 = self.kin.data.oMf[self.frame_ids[i]].rotation
-            return M.rotation, M.translation + R0[:, 1] * (self._sign[i] * 0.5 * gripper_width)
-        return M.rotation, M.translation
+        self.pose_into(gripper_width)
+        return self.fcl_rotation(i), self.centre[i].copy()
 
     def pose(self, gripper_width: float = 0.08) -> PosedCapsules:
-        """World capsules at the configuration of the last ``kin.update`` (m)."""
-        shift = np.zeros_like(self._a)
-        shift[:, 1] = self._sign * 0.5 * gripper_width
-        oMf = self.kin.data.oMf
-        R = np.array([oMf[f].rotation for f in self.frame_ids])
-        t = np.array([oMf[f].translation for f in self.frame_ids])
-        a = np.einsum("nij,nj->ni", R, self._a + shift) + t
-        b = np.einsum("nij,nj->ni", R, self._b + shift) + t
-        centre = 0.5 * (a + b)
-        sphere = 0.5 * np.linalg.norm(b - a, axis=1) + self.radius
-        return PosedCapsules(self.names, self.frame_ids, a, b, self.radius, centre, sphere)
+        """World capsules at the configuration of the last ``kin.update`` (m), as copies."""
+        self.pose_into(gripper_width)
+        return PosedCapsules(self.names, self.frame_ids, self.a.copy(), self.b.copy(), self.radius,
+                             self.centre.copy(), self.sphere_radius.copy())

@@ -107,7 +107,7 @@ class Controller:
         tcp = self._tcp_p.copy()
         fault = (
             self.monitor.check(k, cmd.q, cmd.dq)
-            or check_cartesian_speed(k, J[:3] @ cmd.dq, min(cfg.speed_factor * self.reference.limits.v_max, 1.7))
+            or check_cartesian_speed(k, J[:3] @ cmd.dq, min(cfg.speed_factor * cfg.motion.v_max, 1.7))
             or check_workspace(k, tcp, self._ws_lo, self._ws_hi)
             or check_min_distance(k, d_min, cfg.min_distance)
         )

@@ -211,7 +211,8 @@ class Executor:
         self.segment = seg
         self.ctrl.exclude = seg.approach | ({seg.holding} if seg.holding else frozenset())
         if seg.kind == "move":
-            pre = self.checker.check(seg, self.ctrl.state.q, self.ctrl.scene, self.ctrl.gripper_width)
+            ref = self.ctrl.reference.state
+            pre = self.checker.check(seg, self.ctrl.state.q, self.ctrl.scene, self.ctrl.gripper_width, ref.p, ref.R)
             if pre.q_goal is None:
                 raise _Stopped(Fault(FLT519_SEGMENT_UNREACHABLE, self.k, {"step": float(seg.step)}))
             if pre.blocked_by is not None:

@@ -14,6 +14,13 @@ If the intersection is empty (the joint moves too fast toward a bound to stop
 in one tick of bounded deceleration), the acceleration interval wins: the
 bound collapses to the point of that interval closest to the position bound,
 and ``relaxed`` reports it. The QP stays feasible; the monitors judge.
+
+Far from every position bound (gap ``g >= g_far``, beyond which neither
+position rule can be tighter than the velocity bound) only the velocity and
+acceleration intervals matter; :meth:`JointVelocityBounds.into` checks that
+case first, on ``q`` directly (``g >= g_far`` is
+``q_min + margin + g_far <= q <= q_max - margin - g_far``), and writes the two
+intervals into the caller's arrays, which is what the QP's per-tick update uses.
 """
 
 from __future__ import annotations
@@ -42,6 +49,24 @@ class JointVelocityBounds:
         self.k = cfg.k_limit
         # Beyond this gap neither position rule can be tighter than the velocity bound.
         self.g_far = np.maximum(self.v**2 / self.a2, self.v / self.k)
+        self._q_far_hi = self.q_b[0] - self.g_far[0]
+        self._q_far_lo = -(self.q_b[1] - self.g_far[1])
+        self._v, self._step = self.v[0].copy(), self.step[0].copy()
+        self._neg_v = -self._v
+        self._tmp = np.zeros_like(self._v)
+
+    def into(self, q: np.ndarray, dq_prev: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> bool:
+        """Write the bounds of :meth:`__call__` into ``lower`` and ``upper`` (7,); returns ``relaxed``."""
+        if not (np.count_nonzero(q > self._q_far_hi) or np.count_nonzero(q < self._q_far_lo)):
+            t = self._tmp
+            np.add(dq_prev, self._step, out=t)
+            np.minimum(t, self._v, out=upper)
+            np.subtract(dq_prev, self._step, out=t)
+            np.maximum(t, self._neg_v, out=lower)
+            return False
+        lo, hi, relaxed = self(q, dq_prev)
+        lower[:], upper[:] = lo, hi
+        return relaxed
 
     def __call__(self, q: np.ndarray, dq_prev: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
         """``(lower, upper, relaxed)`` for ``dq`` (rad/s) at configuration ``q`` (rad)."""

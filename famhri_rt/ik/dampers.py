@@ -14,6 +14,10 @@ distance ``d_i`` the damper (Faverjon and Tournassoud) keeps
 so the approach speed (m/s) falls linearly to 0 at the safety distance ``d_s``
 and becomes a push-away for ``d < d_s``. ``xi`` (m/s) is the approach speed
 allowed at ``d_i``.
+
+Rows reach the QP either as :class:`CollisionRow` objects (one pair each, with
+its point Jacobians) or, on the per-tick path, as :class:`DamperRows`: the rows
+``J_n`` and distances already computed in preallocated arrays, closest first.
 """
 
 from __future__ import annotations
@@ -51,6 +55,30 @@ class CollisionRow:
         """``J_n = n^T (J_a - J_b)`` (7,): ``d' = J_n dq``."""
         J = self.jacobian_a if self.jacobian_b is None else self.jacobian_a - self.jacobian_b
         return self.normal @ J
+
+
+@dataclass
+class DamperRows:
+    """Rows ``[0, count)``: ``rate[k] = J_n`` (7,) and ``distance[k]`` (m), closest first."""
+
+    rate: np.ndarray
+    distance: np.ndarray
+    count: int = 0
+
+    @classmethod
+    def empty(cls, capacity: int, n: int = 7) -> DamperRows:
+        """Room for ``capacity`` rows of ``n`` joints."""
+        return cls(np.zeros((max(capacity, 1), n)), np.full(max(capacity, 1), np.inf))
+
+    @property
+    def capacity(self) -> int:
+        """How many rows fit."""
+        return len(self.distance)
+
+    def to_rows(self) -> list[CollisionRow]:
+        """The same rows as :class:`CollisionRow` (``J_n`` as a 1x7 Jacobian with normal ``[1]``)."""
+        return [CollisionRow(float(self.distance[k]), np.ones(1), self.rate[k][None, :].copy())
+                for k in range(self.count)]
 
 
 def damper_bound(distance: float, params: DamperParams) -> float:

@@ -31,6 +31,16 @@ updates values and OSQP warm-starts from the previous solution. Unused damper
 rows have zero coefficients and an infinite bound; ``A`` is re-sent only when
 damper rows change. A failed solve returns a status with ``ok = False`` (and
 the previous command as ``dq``), never raises.
+
+Per tick the values go straight into the arrays OSQP reads: the upper triangle
+of ``H`` is gathered (``np.take``) into ``P``'s values, ``g``, ``l``, ``u`` are
+written in place, and the damper rows into ``A``'s values, whose CSC layout is
+one identity entry then the ``max_collision_rows`` damper entries per column
+(so ``A_x`` viewed as ``(n_x, 1 + m)`` has the rows' transposes in
+``[:, 1:]``). OSQP runs without its Ruiz scaling (``scaling=0``): the scaling
+is recomputed at every matrix update and cost more than the solve itself,
+while this problem is already well scaled (unit-order ``H``, box rows with
+unit coefficients); the tolerances are unchanged.
 """
 
 from __future__ import annotations
@@ -46,13 +56,17 @@ from scipy.linalg.lapack import dgesv
 
 from famhri_rt.ik.bounds import JointVelocityBounds
 from famhri_rt.ik.config import DiffIKConfig
-from famhri_rt.ik.dampers import CollisionRow, active_rows, damper_bound
+from famhri_rt.ik.dampers import CollisionRow, DamperRows, active_rows, damper_bound
 from famhri_rt.ik.qp_status import DiffIKStatus, status_from_osqp
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.motion.state import CartesianState
 
 _INF = 1e30
 _N = 7
+_STATUS = {int(v): status_from_osqp(int(v)) for v in (osqp.SolverStatus.OSQP_SOLVED, osqp.SolverStatus.OSQP_SOLVED_INACCURATE)}
+#: OSQP settings of the per-tick QP (see the module doc for ``scaling``).
+OSQP_SETTINGS = {"verbose": False, "warm_starting": True, "polishing": False, "eps_abs": 1e-6, "eps_rel": 1e-6,
+                 "max_iter": 4000, "check_termination": 5, "scaling": 0}
 
 
 @dataclass(slots=True)
@@ -106,7 +120,16 @@ class DiffIK:
         self._p_idx, self._a_idx = self._pattern(self._P), self._pattern(self._A)
         # Px = H[upper triangle in CSC order] (+ the slack weight rho, the last column).
         self._h_idx = (self._p_idx[0][: 28], self._p_idx[1][: 28])
+        self._h_flat = self._h_idx[0] * (_N + 1) + self._h_idx[1]  # into the 8x8 Gram matrix below
         self._Px = self._Pd[self._p_idx].copy()
+        self._Px28 = self._Px[:28]
+        # A's values: per column the identity entry, then the m damper rows (checked against the pattern)
+        self._Ax = self._A_dense[self._a_idx].copy()
+        rows_expected = np.concatenate([np.r_[c, np.arange(self._nx, self._nc)] for c in range(self._nx)])
+        if not np.array_equal(self._A.indices, rows_expected):
+            raise AssertionError("unexpected CSC layout of the constraint matrix")
+        self._Ax_cols = self._Ax.reshape(self._nx, 1 + m)
+        self._n_rows = 0
         self._qv = np.zeros(self._nx)
         self._w = np.array([c.w_linear] * 3 + [c.w_angular] * 3)
         self._bounds = JointVelocityBounds(c)
@@ -116,13 +139,26 @@ class DiffIK:
         self._A7 = np.zeros((_N, _N), order="F")
         self._e7 = np.zeros(_N)
         self._e7[-1] = 1.0
-        self._Jaug = np.zeros((_N, _N))  # rows: sqrt(W) J (6), sqrt(w_p) n^T (1)
-        self._vaug = np.zeros(_N)
+        # [Jaug | vaug]: rows sqrt(W) J (6) and sqrt(w_p) n^T (1), last column the matching targets
+        self._Jv = np.zeros((_N, _N + 1))
+        self._Jaug, self._vaug = self._Jv[:, :_N], self._Jv[:, _N]
         self._sqrt_wp = math.sqrt(c.posture_weight)
         self._n_prev = np.zeros(_N)
         self._v_des = np.zeros(6)
         self._sqrt_w = np.sqrt(self._w)[:, None]
-        self._lam2, self._lam_eye = -1.0, np.zeros((_N, _N))
+        self._G = np.zeros((_N + 1, _N + 1))  # [Jaug | vaug]^T [Jaug | vaug] = [[H - lambda^2 I, -g]; [., .]]
+        self._H_diag = self._G.reshape(-1)[: _N * (_N + 2): _N + 2]
+        self._minus_g = self._G[:_N, _N]
+        self._e_p = np.zeros(3)
+        self._R_err = np.zeros((3, 3))
+        self._dq_nom = np.zeros(_N)
+        self._qv7, self._l7, self._u7 = self._qv[:_N], self._l[:_N], self._u[:_N]
+        tcp = kinematics.data.oMf[kinematics.tcp_id]
+        self._tcp_p, self._tcp_R = tcp.translation, tcp.rotation  # live views: they follow every update
+        self._v_lin, self._v_ang = self._v_des[:3], self._v_des[3:]
+        self._Ja6, self._va6 = self._Jaug[:6], self._vaug[:6]
+        self._sqrt_w6 = self._sqrt_w[:, 0].copy()
+        self._rho = c.dampers.xi / (c.dampers.d_influence - c.dampers.d_safe)
         self._solver: osqp.OSQP | None = None
         self._ext = None
         self._a_dirty = True
@@ -149,7 +185,7 @@ class DiffIK:
         A[:6] = J
         A[6] = self._n_prev
         lu, _, x, info = dgesv(A, self._e7)
-        nx = math.sqrt(float(x @ x)) if info == 0 else math.inf
+        nx = math.sqrt(x.dot(x)) if info == 0 else math.inf
         if math.isfinite(nx) and nx < 10.0:
             # |det(A)| is the product of |U_ii| (the row swaps only flip its sign)
             n, man = x / nx, abs(math.prod(lu.diagonal().tolist())) * nx
@@ -162,62 +198,81 @@ class DiffIK:
         extra = c.damping_max * max(0.0, 1.0 - man / c.manipulability_threshold)
         return n, man, c.damping * c.damping + extra * extra
 
-    def _collision_rows(self, collisions: list[CollisionRow] | None) -> int:
-        c, A, u, nx = self.cfg, self._A_dense, self._u, self._nx
-        if not collisions and not self._had_rows:
-            return 0
-        A[nx:, :_N] = 0.0
-        u[nx:] = _INF
-        rows = active_rows(collisions or [], c.dampers, c.max_collision_rows)
-        for i, row in enumerate(rows):
-            A[nx + i, :_N] = -row.distance_rate_row()
-            u[nx + i] = damper_bound(row.distance, c.dampers)
-        self._had_rows = bool(rows)
+    def _collision_rows(self, collisions: list[CollisionRow] | DamperRows | None) -> int:
+        """Write the damper rows into ``A``'s values and ``u``; returns how many are active.
+
+        Rows below the influence distance with finite coefficients, closest
+        first, at most ``max_collision_rows``; the unused rows are zero with an
+        infinite bound. ``A`` is marked for re-sending whenever rows are or were present.
+        """
+        c, u, nx = self.cfg, self._u, self._nx
+        if isinstance(collisions, DamperRows):
+            k = min(collisions.count, c.max_collision_rows)
+            if k == 0 and self._n_rows == 0:
+                return 0
+            rate, dist = collisions.rate[:k], collisions.distance[:k]
+            if k and not (dist.max() < c.dampers.d_influence and math.isfinite(sum(rate.ravel().tolist()))):
+                ok = (dist < c.dampers.d_influence) & np.isfinite(rate).all(axis=1)
+                rate, dist = rate[ok], dist[ok]
+                k = len(dist)
+            np.negative(rate.T, out=self._Ax_cols[:_N, 1:1 + k])
+            bound = np.subtract(dist, c.dampers.d_safe, out=u[nx:nx + k])
+            bound *= self._rho
+        else:
+            if not collisions and self._n_rows == 0:
+                return 0
+            rows = active_rows(collisions or [], c.dampers, c.max_collision_rows)
+            k = len(rows)
+            for i, row in enumerate(rows):
+                self._Ax_cols[:_N, 1 + i] = -row.distance_rate_row()
+                u[nx + i] = damper_bound(row.distance, c.dampers)
+        if k < self._n_rows:
+            self._Ax_cols[:_N, 1 + k:1 + self._n_rows] = 0.0
+            u[nx + k:nx + self._n_rows] = _INF
+        self._n_rows = k
         self._a_dirty = True
-        return len(rows)
+        return k
 
     def step(self, q: np.ndarray, dq_prev: np.ndarray, ref: CartesianState, q_nom: np.ndarray,
-             collisions: list[CollisionRow] | None = None) -> DiffIKResult:
+             collisions: list[CollisionRow] | DamperRows | None = None) -> DiffIKResult:
         """Joint velocity (rad/s) for the next period at measured/commanded ``q`` (rad).
 
         ``ref`` is the reference at the *current* time: its twist is the
         feed-forward over the coming period.
         """
         c = self.cfg
-        pose, J = self.kin.tcp_pose_and_jacobian(q)
-        e_p = ref.p - pose.translation
-        e_r = pin.log3(ref.R @ pose.rotation.T)
-        v_des = self._v_des
-        v_des[:3] = ref.v + c.k_position * e_p
-        v_des[3:] = ref.w + c.k_rotation * e_r
+        J = self.kin.tcp_jacobian(q)
+        e_p = np.subtract(ref.p, self._tcp_p, out=self._e_p)
+        e_r = pin.log3(np.matmul(ref.R, self._tcp_R.T, out=self._R_err))
+        v_lin, v_ang = self._v_lin, self._v_ang
+        np.multiply(e_p, c.k_position, out=v_lin)
+        v_lin += ref.v
+        np.multiply(e_r, c.k_rotation, out=v_ang)
+        v_ang += ref.w
         n, self.manipulability, lam2 = self._null_space(J)
-        if lam2 != self._lam2:
-            self._lam2, self._lam_eye = lam2, lam2 * np.eye(_N)
         # H = J^T W J + w_p n n^T + lambda^2 I and g = -(J^T W v_des + w_p k_p (n^T (q_nom - q)) n),
-        # both from the stacked matrix Jaug = [sqrt(W) J; sqrt(w_p) n^T].
-        Ja, va = self._Jaug, self._vaug
-        np.multiply(J, self._sqrt_w, out=Ja[:6])
-        Ja[6] = self._sqrt_wp * n
-        H = Ja.T @ Ja
-        H += self._lam_eye
-        Px = self._Px
-        Px[:28] = H[self._h_idx]
-        np.multiply(self._sqrt_w[:, 0], v_des, out=va[:6])
-        va[6] = (self._sqrt_wp * c.k_posture) * float(n @ (q_nom - q))
-        self._qv[:_N] = Ja.T @ va
-        self._qv[:_N] *= -1.0
-        lo, hi, relaxed = self._bounds(q, dq_prev)
-        self._l[:_N], self._u[:_N] = lo, hi
+        # both from one product of the stacked [Jaug | vaug] = [sqrt(W) J, sqrt(W) v_des; sqrt(w_p) n^T, sqrt(w_p) k_p n^T (q_nom - q)].
+        Ja, va, G = self._Jaug, self._vaug, self._G
+        np.multiply(J, self._sqrt_w, out=self._Ja6)
+        np.multiply(n, self._sqrt_wp, out=Ja[6])
+        np.multiply(self._sqrt_w6, self._v_des, out=self._va6)
+        np.subtract(q_nom, q, out=self._dq_nom)
+        va[6] = (self._sqrt_wp * c.k_posture) * n.dot(self._dq_nom)
+        np.matmul(self._Jv.T, self._Jv, out=G)
+        self._H_diag += lam2
+        G.take(self._h_flat, out=self._Px28)
+        np.negative(self._minus_g, out=self._qv7)
+        relaxed = self._bounds.into(q, dq_prev, self._l7, self._u7)
         n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
-        ep, er = math.sqrt(float(e_p @ e_p)), math.sqrt(float(e_r @ e_r))
-        if not math.isfinite(ep + er + man_check(self.manipulability) + float(self._qv.sum())):
+        ep, er = math.sqrt(e_p.dot(e_p)), math.sqrt(e_r.dot(e_r))
+        if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._qv.tolist())):
             return DiffIKResult(dq_prev.copy(), DiffIKStatus.FAILED, ep, er, math.nan, relaxed, n_rows)
         try:
-            x, status_val = self._solve(Px)
+            x, status_val = self._solve(self._Px)
         except (ValueError, RuntimeError, TypeError, osqp.OSQPException):
             return DiffIKResult(dq_prev.copy(), DiffIKStatus.FAILED, ep, er, math.nan, relaxed, n_rows)
-        status = status_from_osqp(status_val)
-        if x is None or not math.isfinite(float(x.sum())):
+        status = _STATUS.get(status_val) or status_from_osqp(status_val)
+        if x is None or not math.isfinite(sum(x.tolist())):
             status = DiffIKStatus.FAILED if status == DiffIKStatus.SOLVED else status
         if status in (DiffIKStatus.INFEASIBLE, DiffIKStatus.FAILED):
             return DiffIKResult(dq_prev.copy(), status, ep, er, math.nan, relaxed, n_rows)
@@ -233,13 +288,12 @@ class DiffIK:
         a namespace of every info field, which costs more than the solve of a
         problem this small. The public API is the fallback.
         """
-        Ax = self._A_dense[self._a_idx] if self._a_dirty else None
+        Ax = self._Ax if self._a_dirty else None
         if self._solver is None:
             self._P.data[:] = Px
-            self._A.data[:] = self._A_dense[self._a_idx]
+            self._A.data[:] = self._Ax
             self._solver = osqp.OSQP()
-            self._solver.setup(self._P, self._qv, self._A, self._l, self._u, verbose=False, warm_starting=True,
-                               polishing=False, eps_abs=1e-6, eps_rel=1e-6, max_iter=4000, check_termination=5)
+            self._solver.setup(self._P, self._qv, self._A, self._l, self._u, **OSQP_SETTINGS)
             self._ext = getattr(self._solver, "_solver", None)
             self._a_dirty = False
             res = self._solver.solve(raise_error=False)

@@ -64,6 +64,8 @@ class PandaKinematics:
         self.q_min = self.model.lowerPositionLimit.copy()
         self.q_max = self.model.upperPositionLimit.copy()
         self._q_key: bytes | None = None
+        self._J_key: bytes | None = None
+        self._J_tcp = np.zeros((6, self.model.nv))
 
     @property
     def nq(self) -> int:
@@ -81,8 +83,9 @@ class PandaKinematics:
 
         A no-op when ``q`` has the same values as at the last update.
         """
-        q = np.ascontiguousarray(q, dtype=float)
-        key = q.tobytes()
+        if type(q) is not np.ndarray or q.dtype != np.float64:
+            q = np.ascontiguousarray(q, dtype=float)
+        key = q.tobytes()  # C-order bytes of the values, whatever the strides
         if key == self._q_key:
             return
         pin.computeJointJacobians(self.model, self.data, q)
@@ -91,7 +94,7 @@ class PandaKinematics:
 
     def invalidate(self) -> None:
         """Forget the last configuration (after writing ``data`` by other means)."""
-        self._q_key = None
+        self._q_key = self._J_key = None
 
     def tcp_pose(self, q: np.ndarray) -> pin.SE3:
         """Pose of ``panda_hand_tcp`` in the base frame at ``q`` (a copy)."""
@@ -99,9 +102,15 @@ class PandaKinematics:
         return self.data.oMf[self.tcp_id].copy()
 
     def tcp_jacobian(self, q: np.ndarray) -> np.ndarray:
-        """6x7 ``LOCAL_WORLD_ALIGNED`` Jacobian of the TCP at ``q``."""
+        """6x7 ``LOCAL_WORLD_ALIGNED`` Jacobian of the TCP at ``q``.
+
+        Computed once per configuration and shared: do not modify the returned array.
+        """
         self.update(q)
-        return pin.getFrameJacobian(self.model, self.data, self.tcp_id, LWA)
+        if self._J_key != self._q_key:
+            self._J_tcp = pin.getFrameJacobian(self.model, self.data, self.tcp_id, LWA)
+            self._J_key = self._q_key
+        return self._J_tcp
 
     def tcp_pose_and_jacobian(self, q: np.ndarray) -> tuple[pin.SE3, np.ndarray]:
         """Both at once, sharing one forward pass (the per-tick call of the diff-IK).

@@ -31,6 +31,13 @@ from its own state with the full ``v_max``. Rotation is blended the same way,
 ``|w|^2 = rho'^2 + psi'^2``. The acceleration is projected onto ``(u, n)``
 (and ``(k, m)``); a component outside that plane is dropped, a bounded
 acceleration step that the joint-space jerk filter downstream absorbs.
+
+Per tick, without a residual (the common case) the state is ``p = p0 + s u``,
+``v = s' u``, ``a = s'' u`` and, for a segment that turns (``theta > 0``),
+``R = exp(psi [k]x) R0``, ``w = psi' k``, ``alpha = psi'' k``; a pure
+translation keeps ``R = R0`` (the same array: states are never modified in
+place). These are built from Python floats; only a residual blend takes the
+general formulas.
 """
 
 from __future__ import annotations
@@ -46,6 +53,7 @@ from famhri_rt.motion.limits import MotionLimits
 from famhri_rt.motion.state import CartesianState
 
 _EPS = 1e-9
+_FINISHED = ruckig.Result.Finished
 
 
 def _peak(v0: float, a0: float, j: float) -> float:
@@ -133,6 +141,8 @@ class CartesianReference:
         self._rip.max_jerk = [lim.j_max, lim.jerk_rot_max]
         self._rop = ruckig.OutputParameter(2)
         self.result = ruckig.Result.Working
+        self._u3, self._k3, self._p03 = self._u.tolist(), self._k.tolist(), self._p0.tolist()
+        self._turns = self._theta > _EPS
 
     @staticmethod
     def _residual_axis(v_perp: np.ndarray, a_perp: np.ndarray) -> tuple[np.ndarray, float, float]:
@@ -147,20 +157,47 @@ class CartesianReference:
 
     def step(self) -> CartesianState:
         """Advance by ``dt`` and return the new reference state (never raises)."""
-        if self.failed or self.finished:
+        result = self.result
+        if result < 0 or (result == _FINISHED and not self._res_active):
             return self._state
-        r = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         if self._res_active:
-            res = self._res.update(self._rip, self._rop)
-            if int(res) < 0:
-                self.result = res
-                return self._state
-            out = self._rop
-            r = (*out.new_position, *out.new_velocity, *out.new_acceleration)
-            out.pass_to_input(self._rip)
-            if res == ruckig.Result.Finished:
-                self._res_active = False
-                self._ip.max_velocity = [self.limits.v_max, self.limits.w_max]
+            return self._step_blended()
+        res = self._path.update(self._ip, self._op)
+        if res < 0:
+            self.result = res
+            return self._state
+        o = self._op
+        s, psi = o.new_position
+        sv, psiv = o.new_velocity
+        sa, psia = o.new_acceleration
+        o.pass_to_input(self._ip)
+        self.result = res
+        (ux, uy, uz), (px, py, pz) = self._u3, self._p03
+        p = np.array((px + s * ux, py + s * uy, pz + s * uz))
+        v = np.array((sv * ux, sv * uy, sv * uz))
+        a = np.array((sa * ux, sa * uy, sa * uz))
+        if self._turns:
+            kx, ky, kz = self._k3
+            R = exp_unit(self._K, self._K2, psi) @ self._R0
+            w = np.array((psiv * kx, psiv * ky, psiv * kz))
+            alpha = np.array((psia * kx, psia * ky, psia * kz))
+        else:
+            R, w, alpha = self._R0, np.zeros(3), np.zeros(3)
+        self._state = CartesianState(p, R, v, w, a, alpha)
+        return self._state
+
+    def _step_blended(self) -> CartesianState:
+        """One step while the residual DoFs are still bringing the old motion back (module doc)."""
+        res = self._res.update(self._rip, self._rop)
+        if int(res) < 0:
+            self.result = res
+            return self._state
+        out = self._rop
+        r = (*out.new_position, *out.new_velocity, *out.new_acceleration)
+        out.pass_to_input(self._rip)
+        if res == ruckig.Result.Finished:
+            self._res_active = False
+            self._ip.max_velocity = [self.limits.v_max, self.limits.w_max]
         res = self._path.update(self._ip, self._op)
         if int(res) < 0:
             self.result = res

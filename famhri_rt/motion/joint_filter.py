@@ -21,6 +21,11 @@ construction and handles states near the velocity bound. A time-optimal
 Ruckig step used as a tracker on *every* tick would lag a moving target and
 chatter at the acceleration bound inside the QP's feedback loop (seen on the
 circle test), hence the pass-through.
+
+The pass-through test is one comparison ``|x| <= b`` on a ``(3, n)`` array of
+the acceleration, the jerk and the stopping velocity against limits computed
+once (a NaN or an infinite ``dq_qp`` fails it, so it also stands for the
+finiteness check).
 """
 
 from __future__ import annotations
@@ -57,6 +62,12 @@ class JointFilter:
         self._ip.max_jerk = self.limits.dddq_max.tolist()
         self.result = ruckig.Result.Finished
         self.active = False
+        self._vmax, self._amax, self._jmax = self.limits.dq_max, self.limits.ddq_max, self.limits.dddq_max
+        self._jdt, self._two_j, self._half_dt = self._jmax * dt, 2.0 * self._jmax, 0.5 * dt
+        self._n = n
+        self._x = np.zeros((3, n))  # rows: a, a - ddq, dq + a |a| / (2 j)
+        self._abs = np.zeros((3, n))
+        self._bound = np.stack([self._amax, self._jdt, self._vmax])
         self.reset(q0)
 
     def reset(self, q: np.ndarray, dq: np.ndarray | None = None, ddq: np.ndarray | None = None) -> None:
@@ -73,14 +84,19 @@ class JointFilter:
 
     def step(self, dq_target: np.ndarray) -> JointCommandState:
         """The next commanded state, as close to ``dq_target`` (rad/s) as the bounds allow."""
-        lim, dt, s = self.limits, self.dt, self.state
-        vmax, amax, jmax = lim.dq_max, lim.ddq_max, lim.dddq_max
-        a = (dq_target - s.dq) / dt
-        stop = dq_target + a * np.abs(a) / (2.0 * jmax)
-        if (np.all(np.abs(a) <= amax) and np.all(np.abs(a - s.ddq) <= jmax * dt)
-                and np.all(np.abs(stop) <= vmax) and np.all(np.isfinite(dq_target))):
+        s, vmax, x, y = self.state, self._vmax, self._x, self._abs
+        a = np.subtract(dq_target, s.dq, out=x[0])
+        a /= self.dt
+        np.subtract(a, s.ddq, out=x[1])
+        np.abs(x, out=y)
+        np.multiply(a, y[0], out=x[2])
+        x[2] /= self._two_j
+        x[2] += dq_target
+        np.abs(x[2], out=y[2])
+        if np.count_nonzero(y <= self._bound) == y.size:
             self.active, self.result = False, ruckig.Result.Working
-            self.state = JointCommandState(s.q + 0.5 * (s.dq + dq_target) * dt, np.array(dq_target, dtype=float), a)
+            self.state = JointCommandState(s.q + (s.dq + dq_target) * self._half_dt, np.array(dq_target, dtype=float),
+                                           a.copy())
             return self.state
         self.active = True
         target = np.clip(np.nan_to_num(dq_target), -vmax, vmax)

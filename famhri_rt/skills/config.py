@@ -29,7 +29,7 @@ class SkillConfig:
     grasp_force: float = 60.0
     pour_tilt: float = float(np.deg2rad(135.0))
     pour_offset: float = 0.0
-    pour_lift: float = 0.06
+    pour_lift: float = 0.09
     hand_reach: float = 0.22
     pour_hold: float = 1.5
     grasp_below_top: float = 0.02

@@ -25,7 +25,7 @@ from famhri_rt.dsl.primitives import Plan, Rotate
 from famhri_rt.dsl.resolve import resolve_step
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import PlanState
-from famhri_rt.kinematics.ik import PandaIK
+from famhri_rt.kinematics.ik import IKResult, PandaIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.robot import READY_Q
 from famhri_rt.safety.limits import PANDA
@@ -86,7 +86,7 @@ class ReachabilityCheck:
                     yield Finding(FAM403, f"rotate by {ctx.step.degrees:g} degrees turns joint 7 from {self.q[6]:.2f} to {q7:.2f} rad, beyond its range [{PANDA.q_min[6]:.4f}, {PANDA.q_max[6]:.4f}]", ctx.index, "degrees")
                     return
                 seeds = [np.concatenate([self.q[:6], [q7]]), *seeds]
-            r = self.ik.solve(seg.position, seg.rotation, seeds)
+            r, low = self._solve_clear(seg.position, seg.rotation, seeds, scene.table_height)
             p = seg.position
             where = f"({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m"
             if not r.success:
@@ -95,12 +95,31 @@ class ReachabilityCheck:
                 else:
                     yield Finding(FAM401, f"the {seg.name} pose at {where} is out of reach within the joint limits (best IK misses by {r.position_error * 1000:.1f} mm)", ctx.index)
                 return
-            low = self._lowest(r.q)
             if low < scene.table_height:
-                yield Finding(FAM402, f"at the {seg.name} pose at {where} the hand reaches {scene.table_height - low:.3f} m below the table top", ctx.index)
+                yield Finding(FAM402, f"at the {seg.name} pose at {where} the arm reaches {scene.table_height - low:.3f} m below the table top in every IK solution found", ctx.index)
                 return
             self.q, self.pos, self.rot = r.q, seg.position, seg.rotation
             self.solutions.append((ctx.index, seg.name, r.q))
+
+    def _solve_clear(self, p: np.ndarray, R: np.ndarray, seeds: list[np.ndarray], table: float) -> tuple[IKResult, float]:
+        """IK from each seed in turn (then seeds aimed at the target's azimuth, with the wrist turned by
+        +-90 degrees) until a solution keeps the arm above the table; returns it and its lowest point (m)."""
+        aim = np.array(self.start_q, dtype=float)
+        aim[0] = float(np.clip(np.arctan2(p[1], p[0]), PANDA.q_min[0], PANDA.q_max[0]))
+        extra = [aim] + [np.concatenate([s[:6], [s[6] + d]]) for s in (seeds[0], aim) for d in (np.pi / 2, -np.pi / 2)]
+        best: tuple[IKResult, float] | None = None
+        for seed in [*seeds, *extra]:
+            r = self.ik.solve(p, R, [seed])
+            if not r.success:
+                best = best or (r, -np.inf)
+                continue
+            low = self._lowest(r.q)
+            if low >= table:
+                return r, low
+            if best is None or not best[0].success or low > best[1]:
+                best = (r, low)
+        assert best is not None
+        return best
 
     def _wrist_after(self, angle: float) -> float:
         """Joint 7 (rad) after turning the hand by ``angle`` (rad, CCW from above) about the vertical.

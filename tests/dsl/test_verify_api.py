@@ -33,7 +33,7 @@ class FarPick:
         if isinstance(ctx.step, Pick) and r is not None and r.object_id and ctx.scene is not None:
             x, y, _ = ctx.before.objects[r.object_id].center
             if (x * x + y * y) ** 0.5 > self.reach:
-                yield Finding("FAM401", f"{r.object_id} is out of reach", ctx.index, "target", "move it closer")
+                yield Finding("FAM498", f"{r.object_id} is out of reach", ctx.index, "target", "move it closer")
 
     def finish(self, final, plan: Plan, scene) -> Iterable[Finding]:  # type: ignore[no-untyped-def]
         return ()
@@ -41,9 +41,9 @@ class FarPick:
 
 @pytest.fixture()
 def fam401():  # type: ignore[no-untyped-def]
-    register(CodeInfo("FAM401", Severity.ERROR, "target out of kinematic reach"))
+    register(CodeInfo("FAM498", Severity.ERROR, "target out of kinematic reach"))
     yield
-    CODES.pop("FAM401", None)
+    CODES.pop("FAM498", None)
 
 
 def test_extra_checks_plug_in(fam401) -> None:  # type: ignore[no-untyped-def]
@@ -55,11 +55,11 @@ def test_extra_checks_plug_in(fam401) -> None:  # type: ignore[no-untyped-def]
     assert report.checks_run == [c.name for c in DEFAULT_CHECKS] + ["reach"]
     assert check.seen == [0, 1, 2, 3, 4]
     (d,) = report.errors
-    assert (d.code, d.step, d.pointer, d.severity) == ("FAM401", 1, "/steps/1/target", Severity.ERROR)
+    assert (d.code, d.step, d.pointer, d.severity) == ("FAM498", 1, "/steps/1/target", Severity.ERROR)
     assert verify(plan, SCENE, extra_checks=[FarPick(reach=0.7)]).ok
     a = analyse(text, SCENE, extra_checks=[FarPick(reach=0.6)])
     k = text.index('"cup_2"')
-    assert [x.code for x in a.diagnostics] == ["FAM401"]
+    assert [x.code for x in a.diagnostics] == ["FAM498"]
     assert (a.diagnostics[0].line, a.diagnostics[0].column) == (text.count("\n", 0, k) + 1, k - text.rfind("\n", 0, k))
 
 

@@ -1,0 +1,208 @@
+"""Control-tick cost and real-time factor of real S3 executions, and the diff-IK ratio.
+
+    python benchmarks/bench_tick.py                 # table
+    python benchmarks/bench_tick.py --json          # one JSON object
+    python benchmarks/bench_tick.py --out DIR       # also DIR/tick_histogram.png
+
+Runs verified example plans (by default ``put_on_plate`` and
+``two_on_one_plate``) on ``build_world("S3", seed)`` with the
+:class:`~famhri_rt.executor.executor.Executor`, seed after seed, until at least
+``--min-ticks`` control ticks have run (default 20,000). Reported:
+
+- ``tick_median_us``, ``tick_p99_us``: the controller tick (reference, proxy
+  distances, diff-IK, jerk filter, monitors; everything but the physics step)
+  as the executor's :class:`~famhri_rt.executor.recorder.Recorder` records it,
+  over every tick of every run;
+- ``realtime_factor``: simulated time over wall time of the whole executions
+  (``sum duration / sum wall``; wall includes physics, perception, contacts,
+  skill compilation and plan-time IK, from ``Executor.run`` entry to return);
+  the per-run factors are in ``runs``;
+- ``ik_ratio_vs_pink``: ``benchmarks/bench_ik.py``'s like-for-like median
+  of our diff-IK step over ``pink.solve_ik`` with daqp on the same circle,
+  in this process (skipped with ``--no-ik``).
+
+With ``--cpu`` the controller tick is also timed in thread CPU time
+(``tick_cpu_median_us``, ``tick_cpu_p99_us``): on a shared machine the wall
+time of a tick includes the time the process waits for a core, which the CPU
+time does not (the wrapper adds about a microsecond to the wall figures).
+The load average at start and end is reported as ``load``.
+
+Targets (issue 4): median < 150 us, p99 < 400 us, real-time factor > 3,
+ratio < 0.5. Progress goes to stderr. Timing figures belong here, never in
+tests (the machine is shared: repeat runs to see the spread).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from famhri_rt.dsl.analysis import analyse
+from famhri_rt.sim.backend import MujocoPanda
+from famhri_rt.sim.executor_channels import SimChannels
+from famhri_rt.sim.world import build_world
+
+from famhri_rt.executor.executor import Executor
+
+PLANS = ("put_on_plate", "two_on_one_plate")
+TARGETS = {"tick_median_us": 150.0, "tick_p99_us": 400.0, "realtime_factor": 3.0, "ik_ratio_vs_pink": 0.5}
+
+
+def log(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+CPU_TICKS: list[float] = []
+
+
+def time_cpu() -> None:
+    """Wrap :meth:`Controller.tick` to record its thread CPU time (s) into ``CPU_TICKS``."""
+    from famhri_rt.executor import controller
+
+    tick = controller.Controller.tick
+
+    def timed(self: controller.Controller, k: int) -> controller.TickOutput:
+        t0 = time.thread_time()
+        out = tick(self, k)
+        CPU_TICKS.append(time.thread_time() - t0)
+        return out
+
+    controller.Controller.tick = timed  # type: ignore[method-assign]
+
+
+def run_one(plan_name: str, seed: int) -> tuple[dict, np.ndarray]:
+    """Execute one example plan on S3 ``seed``; returns its figures and the tick times (us)."""
+    world = build_world("S3", seed)
+    ch = SimChannels(world)
+    text = (ROOT / "examples" / "plans" / f"{plan_name}.json").read_text()
+    a = analyse(text, ch.latest())
+    if not a.ok or a.plan is None:
+        raise SystemExit(f"{plan_name} does not verify on S3 seed {seed}: {[d.code for d in a.diagnostics]}")
+    ex = Executor(MujocoPanda(world), ch, ch, ch)
+
+    def progress(k: int) -> None:
+        if k % 5000 == 0 and k:
+            log(f"    tick {k}")
+
+    ex.on_tick.append(progress)
+    wall0 = time.perf_counter()
+    r = ex.run(a.plan)
+    wall = time.perf_counter() - wall0
+    m = r.metrics
+    ticks_us = np.asarray(r.recorder.compute) * 1e6
+    info = {"plan": plan_name, "seed": seed, "completed": r.completed, "faults": [f.code for f in r.faults],
+            "ticks": int(ticks_us.size), "duration_s": r.duration_s, "wall_s": wall,
+            "realtime_factor": r.duration_s / wall, "tick_median_us": m["tick_median_us"],
+            "tick_p99_us": m["tick_p99_us"], "tracking_rms_mm": m["tracking_rms_mm"],
+            "min_distance_m": m["min_distance_m"]}
+    return info, ticks_us
+
+
+def histogram(ticks_us: np.ndarray, out: Path, summary: dict) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    hi = float(np.percentile(ticks_us, 99.9))
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.hist(np.clip(ticks_us, 0.0, hi), bins=120, color="#4477aa")
+    for key, style in (("tick_median_us", "-"), ("tick_p99_us", "--")):
+        ax.axvline(summary[key], color="k", ls=style, lw=1, label=f"{key[5:-3]} {summary[key]:.0f} us")
+    for key, color in (("tick_median_us", "#228833"), ("tick_p99_us", "#ee6677")):
+        ax.axvline(TARGETS[key], color=color, ls=":", lw=1.5, label=f"target {key[5:-3]} {TARGETS[key]:.0f} us")
+    ax.set_yscale("log")
+    ax.set_xlabel("controller tick compute time (us), physics excluded")
+    ax.set_ylabel("ticks")
+    ax.set_title(f"{ticks_us.size} ticks of S3 executions (clipped at p99.9 = {hi:.0f} us)")
+    ax.legend()
+    fig.tight_layout()
+    path = out / "tick_histogram.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--plans", nargs="+", default=list(PLANS), help="example plan names (examples/plans/NAME.json)")
+    ap.add_argument("--seeds", nargs="+", type=int, default=[1, 2, 3, 4, 5, 6])
+    ap.add_argument("--min-ticks", type=int, default=20000)
+    ap.add_argument("--ik-ticks", type=int, default=5000)
+    ap.add_argument("--no-ik", action="store_true", help="skip the pink comparison")
+    ap.add_argument("--cpu", action="store_true", help="also time the tick in thread CPU time")
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--out", type=Path, default=None, help="folder for tick_histogram.png")
+    args = ap.parse_args(argv)
+
+    import os
+
+    load0 = os.getloadavg()[0]
+    if args.cpu:
+        time_cpu()
+    runs, all_ticks, total = [], [], 0
+    for seed in args.seeds:
+        for name in args.plans:
+            if total >= args.min_ticks:
+                break
+            log(f"S3 seed {seed}: {name} ...")
+            info, ticks = run_one(name, seed)
+            runs.append(info)
+            all_ticks.append(ticks)
+            total += ticks.size
+            log(f"  {info['ticks']} ticks, completed {info['completed']}, median {info['tick_median_us']:.0f} us, "
+                f"p99 {info['tick_p99_us']:.0f} us, real-time factor {info['realtime_factor']:.2f}")
+    ticks_us = np.concatenate(all_ticks)
+    duration, wall = sum(r["duration_s"] for r in runs), sum(r["wall_s"] for r in runs)
+    out = {"tick_median_us": float(np.median(ticks_us)), "tick_p99_us": float(np.percentile(ticks_us, 99)),
+           "realtime_factor": duration / wall, "ik_ratio_vs_pink": None,
+           "ticks": int(ticks_us.size), "tick_p90_us": float(np.percentile(ticks_us, 90)),
+           "tick_p999_us": float(np.percentile(ticks_us, 99.9)), "tick_max_us": float(ticks_us.max()),
+           "duration_s": duration, "wall_s": wall, "all_completed": all(r["completed"] for r in runs),
+           "load": [load0, os.getloadavg()[0]], "runs": runs}
+    if CPU_TICKS:
+        cpu = np.asarray(CPU_TICKS) * 1e6
+        out.update(tick_cpu_median_us=float(np.median(cpu)), tick_cpu_p99_us=float(np.percentile(cpu, 99)))
+    if not args.no_ik:
+        import bench_ik
+
+        log(f"diff-IK vs pink: {args.ik_ticks} ticks of the circle ...")
+        ik = bench_ik.run(args.ik_ticks, 300)
+        out["ik_ratio_vs_pink"] = ik["ik_ratio_vs_pink"]
+        out["ik"] = ik
+    if args.out is not None:
+        out["histogram"] = str(histogram(ticks_us, args.out, out))
+        log(f"wrote {out['histogram']}")
+    if args.json:
+        print(json.dumps(out))
+        return 0
+    print(f"{'figure':<22}{'measured':>12}{'target':>10}  ok")
+    for key, target in TARGETS.items():
+        v = out[key]
+        if v is None:
+            print(f"{key:<22}{'-':>12}{target:>10}")
+            continue
+        ok = v < target if key != "realtime_factor" else v > target
+        print(f"{key:<22}{v:>12.3f}{('<' if key != 'realtime_factor' else '>') + format(target, 'g'):>10}  {'yes' if ok else 'NO'}")
+    print(f"over {out['ticks']} ticks of {len(runs)} runs (all completed: {out['all_completed']}); "
+          f"p90 {out['tick_p90_us']:.0f} us, p99.9 {out['tick_p999_us']:.0f} us, max {out['tick_max_us']:.0f} us")
+    if CPU_TICKS:
+        print(f"tick in thread CPU time: median {out['tick_cpu_median_us']:.0f} us, p99 {out['tick_cpu_p99_us']:.0f} us")
+    print(f"load average: {out['load'][0]:.2f} at start, {out['load'][1]:.2f} at end (2 cores)")
+    if "ik" in out:
+        ik = out["ik"]
+        print(f"diff-IK step: ours {ik['ours_median_us']:.1f} us, pink+daqp {ik['pink_median_us']:.1f} us (medians)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

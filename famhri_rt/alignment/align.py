@@ -1,0 +1,169 @@
+"""Multi-view alignment: which robot-view detection is the object the user referred to in the glasses view.
+
+Images only: the two RGB images, the referred object's human-view box (and
+optional mask) and the robot-view detections of its category. No camera pose
+or calibration is used.
+
+1. Windows (:mod:`.geometry`): a square around the referred box in the human
+   image; disjoint windows covering squares around every candidate in the
+   robot image.
+2. Passes (:class:`.params.MatchPass`), cheap first: robot-view features of the
+   windows, then human-view features at each simulated tilt (:mod:`.features`)
+   matched to them (:mod:`.backend`: ratio test, mutual check).
+3. Table plane (:mod:`.plane`): a homography per tilt from the off-object
+   matches; the best by (trusted, local inliers, inliers) is kept. A pass ends
+   early once a trusted plane has ``early_exit_local_inliers`` local inliers;
+   the next pass runs only while no plane is trusted.
+4. Box votes (:mod:`.box_votes`): the paper's count, on the matches of every tilt run.
+5. Decision (:mod:`.combine`): plane and votes combined into a posterior.
+
+:func:`align` never raises on empty inputs (no candidate, empty image, no
+keypoint): the result is then ``weak`` with the reason.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from famhri_rt.alignment.backend import MatcherBackend, SiftBackend
+from famhri_rt.alignment.box_votes import count_box_votes
+from famhri_rt.alignment.combine import combine
+from famhri_rt.alignment.features import Features, to_gray
+from famhri_rt.alignment.footprint import footprint
+from famhri_rt.alignment.geometry import (
+    Rect,
+    box_contains,
+    merge_windows,
+    window_around,
+)
+from famhri_rt.alignment.inputs import Candidate, Target
+from famhri_rt.alignment.matching import Matches
+from famhri_rt.alignment.params import AlignmentParams, MatchPass
+from famhri_rt.alignment.plane import PlaneFit, fit_table_plane, plane_evidence
+from famhri_rt.alignment.result import AlignmentResult, Evidence
+
+__all__ = ["RobotFeatures", "align", "robot_features", "robot_windows"]
+
+#: Robot-frame features, one set per pass of ``params.passes`` (see :func:`robot_features`).
+RobotFeatures = tuple[Features, ...]
+
+_DEFAULT_BACKEND: SiftBackend | None = None
+
+
+def _backend(backend: MatcherBackend | None) -> MatcherBackend:
+    global _DEFAULT_BACKEND
+    if backend is not None:
+        return backend
+    if _DEFAULT_BACKEND is None:
+        _DEFAULT_BACKEND = SiftBackend()
+    return _DEFAULT_BACKEND
+
+
+def robot_windows(shape: tuple[int, ...], candidates: Sequence[Candidate], mp: MatchPass) -> list[Rect]:
+    """Disjoint windows covering the context squares of pass ``mp`` around every candidate box (px)."""
+    return merge_windows(window_around(c.box, mp.robot_grow, mp.robot_min_half, shape) for c in candidates)
+
+
+def _in_windows(points: np.ndarray, rects: Sequence[Rect]) -> np.ndarray:
+    keep = np.zeros(len(points), dtype=bool)
+    for r in rects:
+        keep |= box_contains((r.x0, r.y0, r.x1, r.y1), points)
+    return keep
+
+
+def robot_features(robot_image: np.ndarray, backend: MatcherBackend | None = None,
+                   params: AlignmentParams | None = None, rect: Rect | None = None) -> RobotFeatures:
+    """Robot-view features of ``rect`` (default the whole image), one set per pass of ``params``.
+
+    Compute them once per robot frame (when it arrives) and pass them to
+    :func:`align` for every target seen in that frame, with the same backend
+    and params; :func:`align` keeps the keypoints inside its windows.
+    """
+    params = params or AlignmentParams()
+    be = _backend(backend)
+    gray = to_gray(robot_image)
+    r = rect or Rect.full(gray.shape)
+    return tuple(be.features(gray, r, p.robot_scale, 1.0, p.dense) for p in params.passes)
+
+
+def _fixed(ids: tuple[str, ...], object_id: str | None, decided_by: Evidence, confidence: float, weak: bool,
+           reason: str) -> AlignmentResult:
+    """A result decided without matching (no candidate, one candidate, unusable images)."""
+    n = len(ids)
+    if object_id is not None and not weak:
+        post = tuple(1.0 if i == object_id else 0.0 for i in ids)
+    else:
+        post = tuple([1.0 / n] * n) if n else ()
+    return AlignmentResult(object_id, confidence, decided_by, weak, reason, ids, post, (0,) * n, None, False,
+                           reason, 0, 0, None, None, None, 0, ())
+
+
+def align(human_image: np.ndarray, robot_image: np.ndarray, target: Target, candidates: Sequence[Candidate],
+          params: AlignmentParams | None = None, backend: MatcherBackend | None = None,
+          robot_feats: RobotFeatures | None = None) -> AlignmentResult:
+    """Choose the robot-view candidate that is the referred object (see the module docstring).
+
+    Args:
+        human_image: glasses RGB ``(H, W, 3)`` (or gray) image, pinhole.
+        robot_image: robot camera RGB (or gray) image.
+        target: the referred object's box (and optional mask) in ``human_image``.
+        candidates: robot-view detections of the referred object's category.
+        params: thresholds (:class:`AlignmentParams`).
+        backend: the matcher (default :class:`SiftBackend`).
+        robot_feats: robot-frame features from :func:`robot_features` (same
+            backend and params), reused across targets.
+    """
+    params = params or AlignmentParams()
+    ids = tuple(c.id for c in candidates)
+    if not candidates:
+        return _fixed(ids, None, "none", 0.0, True, "no robot-view candidate of the category")
+    if len(candidates) == 1:
+        return _fixed(ids, ids[0], "only_candidate", 1.0, False, "")
+    human, robot = np.asarray(human_image), np.asarray(robot_image)
+    if human.ndim < 2 or robot.ndim < 2 or human.size == 0 or robot.size == 0:
+        return _fixed(ids, ids[0], "none", 1.0 / len(ids), True, "an input image is empty")
+    be = _backend(backend)
+    hgray, rgray = to_gray(human), to_gray(robot)
+    tf = footprint(target.box)
+    cfs = [footprint(c.box) for c in candidates]
+    boxes = [c.box for c in candidates]
+    robot_size = (int(rgray.shape[1]), int(rgray.shape[0]))
+    pooled: list[Matches] = []
+    tried: list[float] = []
+    best: PlaneFit | None = None
+    for k, mp in enumerate(params.passes):
+        if best is not None and best.ok:
+            break
+        rrects = robot_windows(rgray.shape, candidates, mp)
+        if robot_feats is not None and k < len(robot_feats):
+            rf = robot_feats[k].subset(_in_windows(robot_feats[k].points, rrects))
+        else:
+            rf = Features.concat([be.features(rgray, r, mp.robot_scale, 1.0, mp.dense) for r in rrects])
+        hrect = window_around(target.box, params.human_grow, mp.human_min_half, hgray.shape)
+        for tilt in mp.tilts:
+            m = be.match(be.features(hgray, hrect, mp.human_scale, tilt, mp.dense), rf)
+            pooled.append(m)
+            tried.append(float(tilt))
+            fit = fit_table_plane(m, target.box, boxes, tf.centre, robot_size, params)
+            if best is None or (fit.ok, fit.local_inliers, fit.inliers) > (best.ok, best.local_inliers, best.inliers):
+                best = fit
+            if best.ok and best.local_inliers >= params.early_exit_local_inliers:
+                break
+    assert best is not None
+    matches = Matches.concat(pooled)
+    votes = count_box_votes(matches, target, candidates)
+    evidence = plane_evidence(best, tf, cfs) if best.ok else None
+    dec = combine(ids, evidence, best.ok, best.reason, votes, params)
+    votes_choice = ids[int(np.argmax(votes.votes))] if votes.total > 0 else None
+    plane_choice = ids[int(np.argmin(evidence.distances))] if evidence is not None else None
+    return AlignmentResult(
+        object_id=ids[dec.index], confidence=float(dec.posterior[dec.index]), decided_by=dec.decided_by,
+        weak=bool(dec.weak_reason), reason=dec.weak_reason, candidate_ids=ids, posterior=dec.posterior,
+        votes=votes.votes, votes_choice=votes_choice, plane_ok=best.ok, plane_reason=best.reason,
+        plane_inliers=best.inliers, plane_local_inliers=best.local_inliers,
+        plane_distances=evidence.distances if evidence is not None else None, plane_choice=plane_choice,
+        mapped_footprint=evidence.mapped if evidence is not None else None, matches=len(matches),
+        tilts_tried=tuple(tried),
+    )

@@ -1,0 +1,204 @@
+"""The per-tick fast paths give what the plain computations give: exact lower
+bounds below FCL's distances, the same witnesses along a moving arm (and a refreshed scene), damper
+rows equal to the point-Jacobian rows, the strided joint-placement view, the
+cached forward kinematics, and the vectorised bounds and monitors."""
+
+from __future__ import annotations
+
+import fcl
+import numpy as np
+import pytest
+from famhri_rt.dsl.scene import SceneObject
+from famhri_rt.safety.limits import PANDA
+from famhri_rt.safety.monitors import JointMonitor
+
+from famhri_rt.collision import (
+    DistanceField,
+    object_obstacle,
+    panda_proxies,
+    table_obstacle,
+)
+from famhri_rt.collision.distances import _capsule_object, _fcl_pair
+from famhri_rt.collision.segments import point_segment_distance_sq, segment_distance
+from famhri_rt.ik import DamperRows, DiffIKConfig
+from famhri_rt.ik.bounds import JointVelocityBounds
+from famhri_rt.kinematics import PandaKinematics
+from famhri_rt.robot import READY_Q
+
+
+def _capsule(a: np.ndarray, b: np.ndarray, r: float) -> fcl.CollisionObject:
+    from famhri_rt.collision.distances import _capsule_transform
+
+    return fcl.CollisionObject(fcl.Capsule(r, float(np.linalg.norm(b - a))), _capsule_transform(a, b))
+
+
+def test_segment_distance_is_a_lower_bound_of_fcl_and_matches_sampling(rng: np.random.Generator) -> None:
+    for _ in range(300):
+        p1, q1, p2, q2 = rng.normal(size=(4, 3)) * 0.2
+        if rng.random() < 0.2:  # near-parallel segments
+            q2 = p2 + (q1 - p1) * rng.uniform(0.5, 1.5) + rng.normal(size=3) * 1e-7
+        r1, r2 = rng.uniform(0.01, 0.08, 2)
+        d = segment_distance(p1.tolist(), q1.tolist(), p2.tolist(), q2.tolist())
+        s = np.linspace(0.0, 1.0, 201)
+        sampled = np.linalg.norm((p1 + s[:, None] * (q1 - p1))[:, None] - (p2 + s[:, None] * (q2 - p2))[None], axis=2)
+        assert d <= sampled.min() + 1e-6 and d > sampled.min() - 1e-2  # near-parallel rounding; the grid
+        d_fcl, _, _ = _fcl_pair(_capsule(p1, q1, r1), _capsule(p2, q2, r2))
+        if d_fcl > 0.0:
+            assert d - r1 - r2 <= d_fcl + 1e-6  # never above FCL's distance (but by near-parallel rounding)
+            assert d_fcl - (d - r1 - r2) < 2e-3  # FCL's GJK runs up to ~1.4 mm above the exact distance
+
+
+def test_segment_distance_of_degenerate_segments() -> None:
+    p = [0.0, 0.0, 0.0]
+    assert segment_distance(p, p, [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]) == pytest.approx(1.0)
+    assert segment_distance(p, p, [1.0, -1.0, 0.0], [1.0, 1.0, 0.0]) == pytest.approx(1.0)
+    assert segment_distance([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 2.0], [0.0, 0.0, 2.0]) == pytest.approx(2.0)
+
+
+def test_point_segment_bound_never_exceeds_fcl(rng: np.random.Generator) -> None:
+    a, b = rng.normal(size=(6, 3)) * 0.2, rng.normal(size=(6, 3)) * 0.2
+    c = rng.normal(size=(5, 3)) * 0.3
+    d = b - a
+    dist = np.sqrt(point_segment_distance_sq(c, a, d, 1.0 / np.einsum("ij,ij->i", d, d)))
+    for o in range(5):
+        ball = fcl.CollisionObject(fcl.Sphere(0.03), fcl.Transform(np.eye(3), c[o]))
+        for k in range(6):
+            d_fcl, _, _ = _fcl_pair(_capsule(a[k], b[k], 0.02), ball)
+            assert dist[o, k] - 0.05 <= d_fcl + 1e-6
+
+
+def _objects(rng: np.random.Generator, near: list[np.ndarray] | None = None) -> list[SceneObject]:
+    """Five blocks and cylinders, at random or within about 10 cm of the points ``near``."""
+    def where(i: int) -> tuple[float, ...]:
+        if near:
+            return tuple(near[i % len(near)] + rng.normal(0.0, 0.07, 3))
+        return (rng.uniform(0.25, 0.6), rng.uniform(-0.3, 0.3), rng.uniform(0.05, 0.4))
+
+    return [SceneObject(id=f"o{i}", category="block", shape="cylinder" if i % 2 else "box", position=where(i),
+                        size=(0.06, 0.06, 0.1), yaw=rng.uniform(-1, 1)) for i in range(5)]
+
+
+def _scene(rng: np.random.Generator, objs: list[SceneObject] | None = None) -> list:
+    return [table_obstacle(0.0)] + [object_obstacle(o) for o in (objs or _objects(rng))]
+
+
+def _nudged(rng: np.random.Generator, objs: list[SceneObject]) -> list[SceneObject]:
+    """The same objects a few millimetres and degrees away (a perception refresh)."""
+    return [o.model_copy(update={"position": tuple(np.asarray(o.position) + rng.normal(0.0, 0.004, 3)),
+                                 "yaw": o.yaw + rng.normal(0.0, 0.05)}) for o in objs]
+
+
+def test_advanced_bounds_miss_no_pair_along_a_moving_arm(rng: np.random.Generator) -> None:
+    """Brute force (FCL on every pair) against the field, tick after tick of a smooth
+    motion (the bounds carried from tick to tick) with a jump, an opening gripper and
+    a scene refreshed every 10 ticks with the objects slightly moved (bounds carried over)."""
+    kin = PandaKinematics()
+    field = DistanceField(kin, panda_proxies())
+    q0, q1 = READY_Q, np.clip(READY_Q + rng.normal(0.0, 0.6, 7), kin.q_min, kin.q_max)
+    objs = _objects(rng, [kin.tcp_pose(q0 + s * (q1 - q0)).translation for s in (0.2, 0.5, 0.8)])
+    obs = _scene(rng, objs)
+    kinds = set()
+    for k, s in enumerate(np.linspace(0.0, 1.0, 120)):
+        if k % 10 == 9:
+            objs = _nudged(rng, objs)
+            obs = _scene(rng, objs)
+        q = q0 + s * (q1 - q0) if k != 60 else np.clip(READY_Q + rng.normal(0.0, 0.6, 7), kin.q_min, kin.q_max)
+        width = 0.08 * (1.0 - s)
+        kin.update(q)
+        exclude = frozenset({"o1"}) if 40 <= k < 80 else frozenset()
+        found = {(w.robot, w.other): w.distance for w in field.witnesses(obs, width, exclude)}
+        pc = field.poser.pose(width)
+        expected = {}
+        for i, name in enumerate(pc.names):
+            cap = _capsule_object(pc, i)
+            for ob in obs:
+                if ob.id in exclude or (ob.is_table and name in ("panda_link0", "panda_link1")):
+                    continue
+                d, _, _ = _fcl_pair(cap, ob.obj)
+                if d < field.influence:
+                    expected[(name, ob.id)] = d
+        for i, j in field.self_pairs:
+            d, _, _ = _fcl_pair(_capsule_object(pc, i), _capsule_object(pc, j))
+            if d < field.influence:
+                expected[(pc.names[i], pc.names[j])] = d
+        assert set(found) == set(expected), k
+        for key, d in expected.items():  # FCL on the same capsule, framed differently about its axis: GJK's tolerance
+            assert found[key] == pytest.approx(d, abs=2e-3)
+        kinds |= {"self" if o.startswith("panda") else "table" if o == "__table__" else "object" for _, o in found}
+    assert kinds >= {"self", "object"}
+
+
+def test_damper_rows_equal_the_point_jacobian_rows(rng: np.random.Generator) -> None:
+    kin = PandaKinematics()
+    field = DistanceField(kin, panda_proxies())
+    obs = _scene(rng)
+    seen_self = False
+    for _ in range(60):
+        kin.update(np.clip(READY_Q + rng.normal(0.0, 0.6, 7), kin.q_min, kin.q_max))
+        ws = field.witnesses(obs, 0.04)
+        seen_self |= any(w.other_frame is not None for w in ws)
+        reference = sorted(field.rows(ws), key=lambda r: r.distance)[:5]
+        rows = field.damper_rows(field.arrays, 5, DamperRows.empty(5))
+        assert rows.count == len(reference)
+        for k, r in enumerate(reference):
+            assert rows.distance[k] == r.distance
+            np.testing.assert_allclose(rows.rate[k], r.distance_rate_row(), atol=1e-12)
+    assert seen_self
+
+
+def test_joint_placement_view_follows_pinocchio(rng: np.random.Generator) -> None:
+    kin = PandaKinematics()
+    field = DistanceField(kin, panda_proxies())
+    G = field.poser.placements()
+    assert field.poser._G is not None  # the strided view, not the copying fallback
+    for _ in range(5):
+        kin.update(np.clip(READY_Q + rng.normal(0.0, 0.5, 7), kin.q_min, kin.q_max))
+        for j, M in enumerate(kin.data.oMi):
+            np.testing.assert_array_equal(G[j, :3].T, M.rotation)
+            np.testing.assert_array_equal(G[j, 3], M.translation)
+
+
+def test_update_is_skipped_only_for_the_same_configuration() -> None:
+    kin = PandaKinematics()
+    kin.update(READY_Q)
+    p0 = kin.data.oMf[kin.tcp_id].translation.copy()
+    q = READY_Q.copy()
+    q[0] += 0.3
+    kin.update(q)
+    assert not np.allclose(kin.data.oMf[kin.tcp_id].translation, p0)
+    q[0] -= 0.3  # same values, another array: the cached pass is reused and correct
+    kin.update(q)
+    np.testing.assert_array_equal(kin.data.oMf[kin.tcp_id].translation, p0)
+    J = kin.tcp_jacobian(READY_Q)
+    np.testing.assert_array_equal(J, kin.tcp_jacobian(READY_Q.copy()))
+
+
+def test_bounds_into_equals_the_bounds(rng: np.random.Generator) -> None:
+    bounds = JointVelocityBounds(DiffIKConfig())
+    lo, hi = np.zeros(7), np.zeros(7)
+    for _ in range(2000):
+        q = rng.uniform(PANDA.q_min - 0.1, PANDA.q_max + 0.1)
+        if rng.random() < 0.5:
+            q = np.clip(q, PANDA.q_min + 0.5, PANDA.q_max - 0.5)
+        dq = rng.normal(0.0, 1.5, 7)
+        l_ref, h_ref, relaxed = bounds(q, dq)
+        assert bounds.into(q, dq, lo, hi) == relaxed
+        np.testing.assert_array_equal(lo, l_ref)
+        np.testing.assert_array_equal(hi, h_ref)
+
+
+def test_monitor_fast_path_agrees_with_the_joint_checks(rng: np.random.Generator) -> None:
+    fast, slow = JointMonitor(), JointMonitor()
+    fast.seed(np.zeros(7))
+    slow.seed(np.zeros(7))
+    dq = np.zeros(7)
+    for k in range(3000):
+        q = READY_Q + rng.normal(0.0, 0.01, 7)
+        if k % 97 == 0:
+            q[k % 7] = PANDA.q_max[k % 7] + rng.normal(0.0, 1e-6)  # at the position bound
+        dq = dq + rng.normal(0.0, 0.004, 7) * (5.0 if k % 53 == 0 else 1.0)
+        a, b = fast.check(k, q, dq), slow._check_each(k, q, dq)
+        assert (a is None) == (b is None) and (a is None or (a.code, a.values) == (b.code, b.values)), k
+        if a is not None:
+            fast.seed(dq)
+            slow.seed(dq)
