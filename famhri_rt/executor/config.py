@@ -54,6 +54,6 @@ class ExecutorConfig:
     paced: bool = False
     max_consecutive_misses: int = 20
     hard_bound: float = 0.005
-    settle_time: float = 0.5
+    settle_time: float = 1.5
     blocked_distance: float = 0.003
     blocked_lag: float = 0.005
