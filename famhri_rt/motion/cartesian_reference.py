@@ -162,16 +162,10 @@ class CartesianReference:
             return self._state
         if self._res_active:
             return self._step_blended()
-        res = self._path.update(self._ip, self._op)
-        if res < 0:
-            self.result = res
+        path = self._advance_path()
+        if path is None:
             return self._state
-        o = self._op
-        s, psi = o.new_position
-        sv, psiv = o.new_velocity
-        sa, psia = o.new_acceleration
-        o.pass_to_input(self._ip)
-        self.result = res
+        s, psi, sv, psiv, sa, psia = path
         (ux, uy, uz), (px, py, pz) = self._u3, self._p03
         p = np.array((px + s * ux, py + s * uy, pz + s * uz))
         v = np.array((sv * ux, sv * uy, sv * uz))
@@ -186,6 +180,18 @@ class CartesianReference:
         self._state = CartesianState(p, R, v, w, a, alpha)
         return self._state
 
+    def _advance_path(self) -> tuple[float, float, float, float, float, float] | None:
+        """One Ruckig period of the path DoFs ``(s, psi)``: their positions, velocities and
+        accelerations, or ``None`` (result kept in ``self.result``) when Ruckig fails."""
+        res = self._path.update(self._ip, self._op)
+        self.result = res
+        if int(res) < 0:
+            return None
+        o = self._op
+        (s, psi), (sv, psiv), (sa, psia) = o.new_position, o.new_velocity, o.new_acceleration
+        o.pass_to_input(self._ip)
+        return s, psi, sv, psiv, sa, psia
+
     def _step_blended(self) -> CartesianState:
         """One step while the residual DoFs are still bringing the old motion back (module doc)."""
         res = self._res.update(self._rip, self._rop)
@@ -198,16 +204,10 @@ class CartesianReference:
         if res == ruckig.Result.Finished:
             self._res_active = False
             self._ip.max_velocity = [self.limits.v_max, self.limits.w_max]
-        res = self._path.update(self._ip, self._op)
-        if int(res) < 0:
-            self.result = res
+        path = self._advance_path()
+        if path is None:
             return self._state
-        o = self._op
-        s, psi = o.new_position
-        sv, psiv = o.new_velocity
-        sa, psia = o.new_acceleration
-        o.pass_to_input(self._ip)
-        self.result = res
+        s, psi, sv, psiv, sa, psia = path
         r_p, rho, r_v, rho_v, r_a, rho_a = r[0], r[1], r[2], r[3], r[4], r[5]
         p = self._p0 + s * self._u + r_p * self._n
         v = sv * self._u + r_v * self._n
