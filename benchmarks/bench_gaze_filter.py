@@ -62,7 +62,7 @@ with a random phase, inside word windows of 0.2-0.6 s (``WORD_S``):
   holds one or two samples, never the three of a fixation);
   ``smooth``, a glide at constant speed (a head-driven gaze shift), U(40, 120)
   cm/s on the table (``SMOOTH_SPEED_CM_S``) when the sweep keeps its own pace;
-* the far end of a sweep (where G2 and G4 come from, where G3 goes): half of the
+* the far end of a sweep (where G2 comes from, where G3 goes): half of the
   time a look-alike (another candidate of the target's category: the other cup,
   another pawn), a quarter of the time another object (in S1, another pawn), a
   quarter a table point 20-45 cm from the target (``FAR_ALIKE``, ``FAR_OBJECT``,
@@ -70,9 +70,7 @@ with a random phase, inside word windows of 0.2-0.6 s (``WORD_S``):
   (``FAR_OBJECT_MIN_CM``; S1's neighbours, 15 cm, are). Why so many look-alikes:
   the paper's scenes are built on look-alikes, and its baselines need them: last
   gaze at 0.35 on long G3 means the gaze, leaving the target, ended nearer another
-  candidate in two windows of three, and uniform weight at 0.13 on long G4 that
-  the early samples sat nearer another candidate; with two candidates a sweep
-  that neither starts nor ends on the other one cannot do that.
+  candidate in two windows of three (G4 goes over a look-alike every time, below).
 Patterns (window [0, T); the switch times are fractions of T):
 * G1 fixed on the target through the window;
 * G2 "sweep, then fixed gaze at the target": a sweep from the far end, at its
@@ -83,17 +81,42 @@ Patterns (window [0, T); the switch times are fractions of T):
   until U(0.4, 0.75) T (``G3_DEPARTURE``), then a sweep at its own pace towards
   the far end, resting there if it gets there;
 * G4 "sweep until near the target; due to inertia, the later gaze point may
-  drift away from the target (gaze noise)": the gaze leaves the far end at
-  U(-0.1, 0.1) T (``G4_START``: the window opens as the sweep starts) and sweeps
-  through the window to reach the target at U(0.65, 0.95) T (``G4_ARRIVAL``);
-  a scan chooses its number of steps (>= 2 cm each) so that pauses of a drawn
-  U(60, 150) ms fill that time, then stretches or shrinks the pauses to fill it
-  exactly (within 40-250 ms); a glide takes the speed that fills it. The last
-  step lands on the target overshooting along the sweep by U(-0.5, 2.5) cm
-  (``G4_OVERSHOOT_CM``) with scatter sd 0.5 cm (``G4_LANDING_SD_CM``), no
-  corrective saccade, and the gaze keeps drifting on in the sweep's direction at
-  U(0, 15) cm/s (``G4_DRIFT_CM_S``): the last samples are off the target by
-  gaze-noise amounts, and no fixation forms on it within the window.
+  drift away from the target (gaze noise)", read with the paper's G4 numbers:
+  uniform weight 0.21 short / 0.13 long and OPTICS alone 0.03 long say that in
+  most windows the bulk of the samples lay nearer another candidate than the
+  target, and no fixation formed ("if no valid MEC can be formed (G4)"); the
+  recency rules winning (linear 0.95 / 0.84, full 0.98 / 0.93) say the gaze
+  reached the target only late; and the paper's own weights at N = 3 (0.24, 0.32,
+  0.44) right where uniform is wrong in at least 77 % of short windows say the
+  middle sample sat off the look-alike but still nearer it: with the first sample
+  on the look-alike and the last on the target, that happens only when the middle
+  one has gone 19-50 % of the way (at N = 2 the paper's alpha = 0 is uniform
+  weight, so nearly all of those windows had three samples). So the window opens
+  while the gaze is still searching among the look-alikes. The gaze leaves its start at
+  U(0, 0.1) T (``G4_START``: the window opens as the sweep starts) and sweeps onto
+  a look-alike (another candidate of the target's category, at least 15 cm from
+  the target when there is one: the other cup, another pawn) from beyond it: from
+  a table point within 45 degrees (``G4_BEYOND_DEG``) of the direction target ->
+  look-alike, v times the sweep's duration away (v ~ U(40, 120) cm/s, the glide
+  speeds; at least 10 cm, ``G4_COME_MIN_CM``; within the table), so every point it
+  passes is nearer the look-alike than the target. Then one more search step off
+  the look-alike towards the target, U(5, 15) cm (a scan step) but at most 0.4 of
+  the way (``G4_STEP_MAX_SHARE``), leaving the look-alike at U(0.2, 0.45) T
+  (``G4_LEAVE``). A scan pauses on the look-alike and after the step; its steps
+  (>= 2 cm each) and pauses are fitted to the time, the pauses within 40-150 ms
+  (``G4_PAUSE_S``: a pause holds one or two samples at 10 Hz, never the three of
+  a fixation); a glide takes the speed that fills its time, at most 120 cm/s. Last,
+  the target, now found, is reached with one saccade (for both kinds of sweep)
+  landing at U(0.65, 0.95) T (``G4_ARRIVAL``), overshooting along its direction by
+  U(-0.5, 2.5) cm (``G4_OVERSHOOT_CM``) with scatter sd 0.5 cm
+  (``G4_LANDING_SD_CM``), no corrective saccade, and the gaze keeps drifting on in
+  that direction at U(0, 15) cm/s (``G4_DRIFT_CM_S``): the last samples are off
+  the target by gaze-noise amounts. The model is built back from the arrival;
+  when a short word leaves too little time for the search at these speeds, its
+  earlier parts start before the window (the window then opens on the look-alike
+  or on the step). The physics: a search lingers near the look-alikes with small
+  steps and brief pauses, and the saccade to a target found in the periphery is
+  the large, late one.
 Cells: short = 10 Hz with N <= 3 (N = 2 or 3 for 0.2-0.4 s words); long = N > 3
 at 10, 30 or 90 Hz (one third each). The four scenarios S1, S2, S3, S4 in turn (S2-S4 share
 the cup/fruit/plate layout), so a quarter of the trials are S1. Sample times are redrawn until
@@ -255,10 +278,23 @@ WORD_S = (0.2, 0.6)
 G2_ARRIVAL = (0.25, 0.60)
 G3_DEPARTURE = (0.40, 0.75)
 G4_ARRIVAL = (0.65, 0.95)
-#: G4: when the gaze leaves the far end (fraction of T; the window opens as the sweep starts), the
-#: overshoot of its last step along the sweep (cm), the landing scatter (sd, cm) and the drift on
-#: after it in the sweep's direction (cm/s): no corrective saccade, the gaze does not settle.
-G4_START = (-0.10, 0.10)
+#: G4, the search over a look-alike before the arrival (see the module docstring): the sweep onto
+#: the look-alike starts at U(0, 0.1) T (``G4_START``: the window opens as the sweep starts) from
+#: beyond it, within 45 degrees of the direction target -> look-alike (``G4_BEYOND_DEG``), v x its
+#: duration away (v ~ U(40, 120) cm/s, ``SMOOTH_SPEED_CM_S``; at least ``G4_COME_MIN_CM`` within the
+#: table); the search step off the look-alike towards the target, U(5, 15) cm (``SCAN_STEP_CM``)
+#: but at most 0.4 of the way (``G4_STEP_MAX_SHARE``), leaves at U(0.2, 0.45) T (``G4_LEAVE``);
+#: scan pauses are fitted to the time within 40-150 ms (``G4_PAUSE_S``: a pause never holds three
+#: samples at 10 Hz).
+G4_START = (0.0, 0.10)
+G4_BEYOND_DEG = 45.0
+G4_COME_MIN_CM = 10.0
+G4_LEAVE = (0.20, 0.45)
+G4_STEP_MAX_SHARE = 0.4
+G4_PAUSE_S = (0.04, 0.15)
+#: G4, the arrival: the overshoot of the saccade to the target along its direction (cm), the landing
+#: scatter (sd, cm) and the drift on after it in the same direction (cm/s): no corrective saccade,
+#: the gaze does not settle.
 G4_OVERSHOOT_CM = (-0.5, 2.5)
 G4_LANDING_SD_CM = 0.5
 G4_DRIFT_CM_S = (0.0, 15.0)
@@ -300,6 +336,54 @@ def far_point(rng: np.random.Generator, objs: list[Obj], target: int, cands: lis
         if abs(xy[0]) <= 55 and abs(xy[1]) <= 35:
             break
     return cam.project(np.array([xy[0], xy[1], 0.0]))[0]
+
+
+@dataclass
+class SearchPath:
+    """The look-alike a G4 sweep passes over: the point looked at on it (px), the unit direction (px)
+    from it towards where the sweep comes from, and the room (cm on the table) in that direction."""
+
+    alike: np.ndarray
+    away: np.ndarray
+    room_cm: float
+
+
+def table_room(xy: np.ndarray, direction: np.ndarray, half: tuple[float, float] = (55.0, 35.0)) -> float:
+    """Distance (cm) from xy along the unit ``direction`` to the edge of the 110 x 70 cm table."""
+    out = []
+    for c, dc, h in zip(xy, direction, half):
+        if abs(dc) > 1e-12:
+            out.append(((h if dc > 0 else -h) - c) / dc)
+    return max(0.0, min(out)) if out else float("inf")
+
+
+def search_path(rng: np.random.Generator, objs: list[Obj], target: int, cands: list[int], cam: Camera
+                ) -> SearchPath:
+    """The look-alike a G4 sweep passes over: another candidate, at least ``FAR_OBJECT_MIN_CM`` from
+    the target when there is one, looked at as in a fixation; and the side the sweep comes from: a
+    direction within 45 degrees of target -> look-alike (``G4_BEYOND_DEG``), the first of up to 20
+    draws with 15 cm of table beyond the look-alike, else the draw with the most. The direction is
+    carried into the image at the look-alike; lengths, as in every sweep here, use the image scale
+    at the target."""
+    others = [i for i in cands if i != target]
+    far = [i for i in others if np.linalg.norm(objs[i].xy - objs[target].xy) >= FAR_OBJECT_MIN_CM]
+    pool = far or others
+    alike = objs[pool[rng.integers(len(pool))]]
+    away = (alike.xy - objs[target].xy) / max(float(np.linalg.norm(alike.xy - objs[target].xy)), 1e-9)
+    best = (-1.0, away)
+    for _ in range(20):
+        ang = np.deg2rad(rng.uniform(-G4_BEYOND_DEG, G4_BEYOND_DEG))
+        w = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]]) @ away
+        room = table_room(alike.xy, w)
+        if room > best[0]:
+            best = (room, w)
+        if room >= 15.0:
+            break
+    room, w = best
+    look = look_point(alike, rng)
+    a_px = cam.project(look)[0]
+    w_px = cam.project(look + np.array([w[0], w[1], 0.0]))[0] - a_px
+    return SearchPath(a_px, w_px / max(float(np.linalg.norm(w_px)), 1e-9), room)
 
 
 def scan_points(rng, a: np.ndarray, b: np.ndarray, k: float, n: int) -> list[np.ndarray]:
@@ -356,30 +440,32 @@ def sweep_from(rng, a: np.ndarray, b: np.ndarray, t_leave: float, k: float, smoo
 
 def sweep_through(rng, a: np.ndarray, b: np.ndarray, t_start: float, t_arrive: float, k: float,
                   smooth: bool) -> list[Leg]:
-    """A sweep from a that fills [t_start, t_arrive] and reaches b at its end (G4). Scanning: pauses
-    of U(80, 200) ms, the number of steps the one that fills the time best (steps >= 2 cm); the
-    pauses are then stretched or shrunk to fill it exactly (kept in 40-250 ms, the rest of the
-    time the gaze stays on a). Before the sweep the gaze is on a."""
-    span = t_arrive - t_start
+    """A G4 search sweep from a onto b that fills [t_start, t_arrive] (s; points px). Gliding: the
+    constant speed that fills it, at most 120 cm/s (``SMOOTH_SPEED_CM_S``; faster, it starts
+    earlier), ending on b at t_arrive. Scanning: the number of steps (>= 2 cm each) that fills the
+    time best with pauses of a drawn U(60, 150) ms, each step followed by a pause (the last one on
+    b, until t_arrive); the pauses are then stretched or shrunk to fill it, kept within
+    ``G4_PAUSE_S`` (40-150 ms): time left over the gaze stays on a, and a span too short starts
+    the sweep earlier. Before the sweep the gaze is on a."""
+    dist = float(np.linalg.norm(b - a))
     if smooth:
+        t_start = min(t_start, t_arrive - dist / (SMOOTH_SPEED_CM_S[1] * k))
         return [Leg("fix", -10.0, t_start, a), Leg("lin", t_start, t_arrive, a, b)]
-    dist_cm = float(np.linalg.norm(b - a)) / k
+    span = t_arrive - t_start
     pause = rng.uniform(*SCAN_PAUSE_S)
     best = None
-    for n in range(1, max(1, int(dist_cm // 2.0)) + 1):
+    for n in range(1, max(1, int(dist / k // 2.0)) + 1):
         sac = n * saccade_duration(a, a + (b - a) / n)
-        miss = abs(sac + (n - 1) * pause - span)
+        miss = abs(sac + n * pause - span)
         if best is None or miss < best[1]:
             best = (n, miss, sac)
     n, _, sac = best
     pts = scan_points(rng, a, b, k, n)
-    if n > 1:
-        jit = rng.uniform(0.7, 1.3, n - 1)
-        pauses = np.clip(jit / jit.sum() * (span - sac), 0.04, 0.25)
-    else:
-        pauses = np.zeros(0)
-    legs, t_end = scan_legs(pts, 0.0, pauses)
-    shift = t_arrive - t_end
+    jit = rng.uniform(0.7, 1.3, n)
+    pauses = np.clip(jit / jit.sum() * (span - sac), *G4_PAUSE_S)
+    legs, t_end = scan_legs(pts, 0.0, pauses[:-1])
+    legs.append(Leg("fix", t_end, t_end + pauses[-1], b))
+    shift = t_arrive - (t_end + pauses[-1])
     for leg in legs:
         leg.t0, leg.t1 = leg.t0 + shift, leg.t1 + shift
     return [Leg("fix", -10.0, legs[0].t0, a), *legs]
@@ -408,10 +494,11 @@ def arrive_legs(rng, a: np.ndarray, goal: np.ndarray, t0: float, gain: tuple[flo
     return legs, land
 
 
-def plan(rng, pattern: str, T: float, tgt: np.ndarray, far: np.ndarray, k: float, smooth: bool
+def plan(rng, pattern: str, T: float, tgt: np.ndarray, far: np.ndarray | SearchPath, k: float, smooth: bool
          ) -> tuple[list[Leg], tuple[float, np.ndarray] | None, float | None]:
-    """Gaze legs of one pattern over the window [0, T); G4 also returns (t_arrival, drift px/s);
-    last, the time of the pattern's switch (arrival at or departure from the target), None for G1."""
+    """Gaze legs of one pattern over the window [0, T); ``far`` is the sweep's far end (px), for G4
+    the search path. G4 also returns (t_arrival, drift px/s); last, the time of the pattern's switch
+    (arrival at or departure from the target), None for G1."""
     if pattern == "G1":
         return [Leg("fix", -10.0, 10.0, tgt)], None, None
     if pattern == "G2":
@@ -425,18 +512,37 @@ def plan(rng, pattern: str, T: float, tgt: np.ndarray, far: np.ndarray, k: float
     if pattern == "G3":
         t_l = rng.uniform(*G3_DEPARTURE) * T
         return [Leg("fix", -10.0, t_l, tgt)] + sweep_from(rng, tgt, far, t_l, k, smooth), None, t_l + 0.02
+    return g4_legs(rng, T, tgt, far, k, smooth)
+
+
+def g4_legs(rng, T: float, tgt: np.ndarray, search: SearchPath, k: float, smooth: bool
+            ) -> tuple[list[Leg], tuple[float, np.ndarray], float]:
+    """G4 over the window [0, T) (s; points px), built back from the arrival: the final saccade
+    lands on the target at U(0.65, 0.95) T overshooting along its direction, no corrective saccade,
+    then the drift on; it leaves from P, one search step (U(5, 15) cm, at most 0.4 of the way,
+    lateral scatter 2 cm) from the look-alike towards the target; the step onto P (and a scan's
+    pause there) fills the time from U(0.2, 0.45) T; before it the sweep onto the look-alike (and
+    a scan's pause on it) from U(0, 0.1) T, from e = v x its duration beyond it (v ~ U(40, 120)
+    cm/s; e at least 10 cm, but never beyond the table's edge). Returns the legs, (t_arrival,
+    drift px/s) and t_arrival."""
     t_a = rng.uniform(*G4_ARRIVAL) * T
-    t_s = rng.uniform(*G4_START) * T
-    sweep = sweep_through(rng, far, tgt, t_s, t_a, k, smooth)
-    last = sweep[-1]
-    direction = (last.p1 - last.p0) / max(float(np.linalg.norm(last.p1 - last.p0)), 1e-9)
-    drift = direction * rng.uniform(*G4_DRIFT_CM_S) * k
-    if smooth:
-        return sweep + [Leg("fix", t_a, 10.0, tgt)], (t_a, drift), t_a
+    way = tgt - search.alike
+    way_cm = float(np.linalg.norm(way)) / k
+    along = way / max(way_cm * k, 1e-9)
+    step_cm = min(rng.uniform(*SCAN_STEP_CM), G4_STEP_MAX_SHARE * way_cm)
+    lateral = rng.normal(0.0, SCAN_LATERAL_CM * k) * np.array([-along[1], along[0]])
+    p = search.alike + step_cm * k * along + lateral
+    direction = (tgt - p) / max(float(np.linalg.norm(tgt - p)), 1e-9)
     land = tgt + direction * rng.uniform(*G4_OVERSHOOT_CM) * k + rng.normal(0.0, G4_LANDING_SD_CM * k, 2)
-    d = saccade_duration(last.p0, land)
-    arr = [Leg("sac", last.t0, last.t0 + d, last.p0, land), Leg("fix", last.t0 + d, 10.0, land)]
-    return sweep[:-1] + arr, (arr[-1].t0, drift), arr[-1].t0
+    drift = direction * rng.uniform(*G4_DRIFT_CM_S) * k
+    t_f = t_a - saccade_duration(p, land)
+    step = sweep_through(rng, search.alike, p, rng.uniform(*G4_LEAVE) * T, t_f, k, smooth)[1:]
+    t_go = step[0].t0
+    t_s = rng.uniform(*G4_START) * T
+    e_cm = min(max(rng.uniform(*SMOOTH_SPEED_CM_S) * (t_go - t_s), G4_COME_MIN_CM), search.room_cm)
+    come = sweep_through(rng, search.alike + search.away * e_cm * k, search.alike, t_s, t_go, k, smooth)
+    final = [Leg("sac", t_f, t_a, p, land), Leg("fix", t_a, 10.0, land)]
+    return come + step + final, (t_a, drift), t_a
 
 
 def fixational_noise(rng, times: np.ndarray, k: float) -> np.ndarray:
@@ -503,7 +609,10 @@ def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, 
     look = look_point(objs[target_obj], rng)
     k = cam.scale(look)
     tgt = cam.project(look)[0]
-    far = far_point(rng, objs, target_obj, cand_objs, cam)
+    if pattern == "G4":
+        far: np.ndarray | SearchPath = search_path(rng, objs, target_obj, cand_objs, cam)
+    else:
+        far = far_point(rng, objs, target_obj, cand_objs, cam)
     while True:  # redraw until the pattern shows in the samples (see the module docstring)
         rate = 10.0 if short else RATES[rng.integers(3)]
         T = rng.uniform(*WORD_S)

@@ -21,10 +21,12 @@ the gaze is heading. With the paper's 0 (N = 2) and 0.3 (N = 3) that far
 sample weighs 0.50 and 0.24 of the cost, as much as or more than the arrival,
 and a sweep that starts on a look-alike (the other cup, a neighbouring pawn)
 goes to it: the samples along a path give every candidate on that path nearly
-the same distance sum, and only the recency factor breaks the tie. At 0.6 the
-last sample weighs 0.65 (N = 2) and 0.55 (N = 3); a window that fixated the
-target first (G3) still wins unless its last sample has gone most of the way
-to another candidate (at N = 2, 77 % of it; 50 % is last gaze). The ablation baselines are uniform (w_n = 1),
+the same distance sum, and only the recency factor breaks the tie (at N = 2 the
+paper's alpha = 0 is uniform weight, which the paper's own table shows failing
+G4: 0.21). At 0.6 the last sample weighs 0.65 (N = 2) and 0.54 (N = 3); a
+window that fixated the target first (G3) still wins unless its last sample
+has gone most of the way to another candidate (at N = 2, 77 % of it; 50 % is
+last gaze). The ablation baselines are uniform (w_n = 1),
 linear (0.1 for the first sample rising to 0.49 for the last, then normalised)
 and last gaze (all weight on g_{N-1}).
 

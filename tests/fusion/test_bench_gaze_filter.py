@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from famhri_rt.fusion import FusionParams
+from famhri_rt.fusion import FusionParams, run_method
+from famhri_rt.fusion.candidate import centres
 
 _PATH = Path(__file__).resolve().parents[2] / "benchmarks" / "bench_gaze_filter.py"
 
@@ -61,3 +62,29 @@ def test_run_cells_shape(bench) -> None:
     rates, cover, _ = bench.run_cells(4, 0, bench.NOISE["paper"], "mixed", FusionParams(), ("S1", "S234"))
     assert set(rates) == set(bench.PAPER) and all(len(rates[m]["short"]) == 4 for m in rates)
     assert all(0.0 <= a <= 1.0 for m in cover for w in cover[m].values() for a in w)
+
+
+def nearest_is_target(tr, points: np.ndarray) -> np.ndarray:
+    """Per point: is the target the candidate whose centre is nearest?"""
+    c = centres(tr.candidates)
+    return np.argmin(np.linalg.norm(points[:, None, :] - c[None, :, :], axis=2), axis=1) == tr.target
+
+
+@pytest.mark.parametrize("short", [True, False])
+def test_g4_searches_over_a_look_alike_and_reaches_the_target_late(bench, short: bool) -> None:
+    """G4: most samples of a window lie nearer another candidate than the target (the search over
+    a look-alike), the last one nearer the target (the late arrival)."""
+    ts = trials(bench, "G4", short=short, n=60)
+    share_other = [1.0 - nearest_is_target(t, t.gaze).mean() for t in ts]
+    assert np.median(share_other) > 0.5
+    assert np.mean([nearest_is_target(t, t.gaze[-1:])[0] for t in ts]) > 0.9
+
+
+@pytest.mark.parametrize("short", [True, False])
+def test_g4_uniform_weight_fails_and_recency_wins(bench, short: bool) -> None:
+    """The paper's G4 finding on the generator: uniform weight mostly wrong, the full filter right."""
+    ts = trials(bench, "G4", short=short, n=60)
+    hits = {m: np.mean([run_method(m, t.gaze, t.candidates, FusionParams().with_scale(t.px_per_cm)).index
+                        == t.target for t in ts]) for m in ("uniform", "full")}
+    assert hits["uniform"] < 0.5
+    assert hits["full"] > 0.9
