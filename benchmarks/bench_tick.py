@@ -27,6 +27,13 @@ time of a tick includes the time the process waits for a core, which the CPU
 time does not (the wrapper adds about a microsecond to the wall figures).
 The load average at start and end is reported as ``load``.
 
+With ``--breakdown`` the wall time of the executions is also split by what
+spends it (``breakdown``: microseconds per tick and share of the wall time of
+the controller tick, the physics step, the command write, perception,
+contacts, the TCP probe, the recorder and the pre-segment checks), timed by
+wrappers around those calls (each adds well under a microsecond); whatever is
+left is the executor's own loop, skill compilation and plan-time IK.
+
 Targets (issue 4): median < 150 us, p99 < 400 us, real-time factor > 3,
 ratio < 0.5. Progress goes to stderr. Timing figures belong here, never in
 tests (the machine is shared: repeat runs to see the spread).
@@ -76,6 +83,28 @@ def time_cpu() -> None:
         return out
 
     controller.Controller.tick = timed  # type: ignore[method-assign]
+
+
+PARTS: dict[str, float] = {}
+
+
+def time_parts() -> None:
+    """Wrap the calls the executor's loop spends its time in, accumulating wall seconds in ``PARTS``."""
+    from famhri_rt.executor import controller, executor, recorder
+
+    targets = [(controller.Controller, "tick", "controller_tick"), (MujocoPanda, "step", "physics_step"),
+               (MujocoPanda, "write_command", "write_command"), (SimChannels, "latest", "perception"),
+               (SimChannels, "contacts", "contacts"), (SimChannels, "tcp_position", "tcp_probe"),
+               (recorder.Recorder, "tick", "recorder"), (executor.SegmentChecker, "check", "segment_check")]
+    for owner, name, label in targets:
+        def timed(*args, _f=getattr(owner, name), _label=label, **kwargs):  # type: ignore[no-untyped-def]
+            t0 = time.perf_counter()
+            try:
+                return _f(*args, **kwargs)
+            finally:
+                PARTS[_label] = PARTS.get(_label, 0.0) + time.perf_counter() - t0
+
+        setattr(owner, name, timed)
 
 
 def run_one(plan_name: str, seed: int) -> tuple[dict, np.ndarray]:
@@ -140,6 +169,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--ik-ticks", type=int, default=5000)
     ap.add_argument("--no-ik", action="store_true", help="skip the pink comparison")
     ap.add_argument("--cpu", action="store_true", help="also time the tick in thread CPU time")
+    ap.add_argument("--breakdown", action="store_true", help="also split the wall time by part of the loop")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--out", type=Path, default=None, help="folder for tick_histogram.png")
     args = ap.parse_args(argv)
@@ -149,6 +179,8 @@ def main(argv: list[str] | None = None) -> int:
     load0 = os.getloadavg()[0]
     if args.cpu:
         time_cpu()
+    if args.breakdown:
+        time_parts()
     runs, all_ticks, total = [], [], 0
     for seed in args.seeds:
         for name in args.plans:
@@ -172,6 +204,12 @@ def main(argv: list[str] | None = None) -> int:
     if CPU_TICKS:
         cpu = np.asarray(CPU_TICKS) * 1e6
         out.update(tick_cpu_median_us=float(np.median(cpu)), tick_cpu_p99_us=float(np.percentile(cpu, 99)))
+    if PARTS:
+        n = ticks_us.size
+        out["breakdown"] = {k: {"us_per_tick": 1e6 * v / n, "share": v / wall} for k, v in
+                            sorted(PARTS.items(), key=lambda kv: -kv[1])}
+        out["breakdown"]["rest"] = {"us_per_tick": 1e6 * (wall - sum(PARTS.values())) / n,
+                                    "share": 1.0 - sum(PARTS.values()) / wall}
     if not args.no_ik:
         import bench_ik
 
@@ -198,6 +236,9 @@ def main(argv: list[str] | None = None) -> int:
     if CPU_TICKS:
         print(f"tick in thread CPU time: median {out['tick_cpu_median_us']:.0f} us, p99 {out['tick_cpu_p99_us']:.0f} us")
     print(f"load average: {out['load'][0]:.2f} at start, {out['load'][1]:.2f} at end (2 cores)")
+    if "breakdown" in out:
+        print("wall time per tick: " + ", ".join(f"{k} {v['us_per_tick']:.0f} us ({100 * v['share']:.0f}%)"
+                                                  for k, v in out["breakdown"].items()))
     if "ik" in out:
         ik = out["ik"]
         print(f"diff-IK step: ours {ik['ours_median_us']:.1f} us, pink+daqp {ik['pink_median_us']:.1f} us (medians)")

@@ -20,12 +20,15 @@ on one ``(4, 7)`` array of ``q - q_c``, ``dq``, ``ddq``, ``dddq`` (``q_c`` the
 centre of the position range, its half-width tightened by ``1e-9`` rad so that
 this test never passes a command the joint-by-joint checks would flag; a NaN
 fails it). Only when it fails do the joint-by-joint checks run to name the
-first violation, exactly as before.
+first violation, exactly as before. The rows ``dq`` and ``ddq`` of a passing
+call are the history of the next one: two row buffers take turns, so nothing
+is copied.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -56,8 +59,10 @@ class JointMonitor:
         lo, hi = lim.q_min - self.tol, lim.q_max + self.tol
         self._centre = 0.5 * (lo + hi)
         self._bound = np.stack([0.5 * (hi - lo) - 1e-9, lim.dq_max * s, lim.ddq_max * s, lim.dddq_max * s])
-        self._x = np.zeros_like(self._bound)
-        self._size = self._x.size
+        self._x, self._x_next = np.zeros_like(self._bound), np.zeros_like(self._bound)  # take turns
+        self._abs = np.zeros_like(self._bound)
+        self._within = np.zeros(self._bound.shape, dtype=bool)
+        self._size = self._bound.size
 
     def seed(self, dq: np.ndarray, ddq: np.ndarray | None = None) -> None:
         """Start from a known commanded velocity (and acceleration), e.g. at rest."""
@@ -78,8 +83,11 @@ class JointMonitor:
             else:
                 np.subtract(x[2], self._ddq_prev, out=x[3])
                 x[3] /= dt
-            if np.count_nonzero(np.abs(x) <= self._bound) == self._size:
-                self._dq_prev, self._ddq_prev = np.array(dq, dtype=float), x[2].copy()
+            np.less_equal(np.abs(x, out=self._abs), self._bound, out=self._within)
+            if np.count_nonzero(self._within) == self._size:
+                # this call's rows are the next call's history; the other buffer is written next
+                self._dq_prev, self._ddq_prev = x[1], x[2]
+                self._x, self._x_next = self._x_next, x
                 return None
         return self._check_each(tick, q, dq)
 
@@ -111,20 +119,24 @@ class JointMonitor:
 
 def check_cartesian_speed(tick: int, v: np.ndarray, v_max: float) -> Fault | None:
     """FLT505 when the TCP speed ``|v|`` (m/s) exceeds ``v_max``."""
-    speed = math.sqrt(v.dot(v))
+    speed = math.hypot(*v.tolist())
     if speed > v_max * (1.0 + 1e-6):
         return Fault(FLT505_CARTESIAN_SPEED, tick, {"value": speed, "limit": v_max})
     return None
 
 
-def check_workspace(tick: int, p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> Fault | None:
-    """FLT506 when the TCP position ``p`` (m) leaves the box ``[lo, hi]``."""
-    if any(v < a or v > b for v, a, b in zip(p.tolist(), lo.tolist(), hi.tolist())):
-        out = np.flatnonzero((p < lo) | (p > hi))
-        a = int(out[0])
-        return Fault(FLT506_WORKSPACE, tick, {"axis": float(a), "value": float(p[a]),
-                                              "min": float(lo[a]), "max": float(hi[a])})
-    return None
+def check_workspace(tick: int, p: np.ndarray, lo: Sequence[float], hi: Sequence[float]) -> Fault | None:
+    """FLT506 when the TCP position ``p`` (m) leaves the box ``[lo, hi]`` (3 floats each)."""
+    x, y, z = p.tolist()
+    if lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1] and lo[2] <= z <= hi[2]:
+        return None
+    lo_a, hi_a = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    out = np.flatnonzero((p < lo_a) | (p > hi_a))
+    if out.size == 0:  # not a number: the joint monitor reports it (FLT512)
+        return None
+    a = int(out[0])
+    return Fault(FLT506_WORKSPACE, tick, {"axis": float(a), "value": float(p[a]),
+                                          "min": float(lo_a[a]), "max": float(hi_a[a])})
 
 
 def check_min_distance(tick: int, distance: float, d_min: float) -> Fault | None:

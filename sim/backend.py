@@ -38,8 +38,9 @@ def _vector7(name: str, x: np.ndarray | None) -> np.ndarray:
     a = np.asarray(x, dtype=float)
     if a.shape != (7,):
         raise CommandError(f"{name} must have shape (7,), got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise CommandError(f"{name} must be finite, got {a.tolist()}")
+    values = a.tolist()
+    if not all(map(math.isfinite, values)):  # cheaper than np.isfinite on 7 numbers, called every tick
+        raise CommandError(f"{name} must be finite, got {values}")
     return a
 
 
@@ -52,6 +53,7 @@ class MujocoPanda:
         r = world.robot
         self._kp = m.actuator_gainprm[r.servo, 0].copy()
         self._kv = -m.actuator_biasprm[r.servo, 2].copy()
+        self._kv_over_kp = self._kv / self._kp
         self._width_target = float(world.data.ctrl[r.gripper])
         self._width_ref = self._width_target
         self._force = float(m.actuator_forcerange[r.gripper, 1])
@@ -77,7 +79,7 @@ class MujocoPanda:
         q = _vector7("q", cmd.q)
         dq = _vector7("dq", cmd.dq)
         d, r = self.world.data, self.world.robot
-        d.ctrl[r.servo] = q + (self._kv / self._kp) * dq
+        d.ctrl[r.servo] = q + self._kv_over_kp * dq
         if cmd.tau_ff is None:
             d.ctrl[r.ff] = 0.0
         else:

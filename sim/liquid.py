@@ -9,6 +9,16 @@ friction of ``ROLLING`` m so that they come to rest on a flat surface instead of
 rolling forever, and stiff contacts (``SOLREF``: 5 ms time constant instead of
 MuJoCo's 20 ms) so that a sphere falling 20 cm stops on a 6 mm plate floor
 instead of sinking through it.
+
+Where it lands it stays, as a liquid does (it wets the surface; it does not
+roll away like a marble): the table and every object but the cups are *wet
+surfaces* (:func:`wet_surfaces`), with the liquid's contact priority, so that
+MuJoCo takes the larger friction of the pair: a sphere meets sliding friction
+1.0 and rolling friction ``WET_ROLLING`` m there (a landed drop stops within a
+few centimetres instead of rolling off the plate), and keeps its low friction
+against the cups, inside which it flows. The wet surfaces use the liquid's
+stiff ``SOLREF`` as well (equal priorities mix the time constants), so their
+contacts with each other are stiff too.
 """
 
 from __future__ import annotations
@@ -28,6 +38,9 @@ ROLLING: float = 0.0008
 SOLREF: tuple[float, float] = (0.005, 1.0)
 GROUP: int = 2
 RGBA: tuple[float, float, float, float] = (0.96, 0.90, 0.72, 1.0)
+PRIORITY: int = 1
+WET_ROLLING: float = 0.005
+WET_FRICTION: tuple[float, float, float] = (1.0, 0.005, WET_ROLLING)
 _RING: float = 0.0125
 _LAYER_DZ: float = 2.0 * RADIUS + 0.0005
 
@@ -66,5 +79,14 @@ def add_liquid(spec: mujoco.MjSpec, cup_id: str, cup_position: tuple[float, floa
         body.iquat = [1.0, 0.0, 0.0, 0.0]
         body.inertia = [inertia, inertia, inertia]
         body.add_geom(name=sphere_name(cup_id, k), type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[RADIUS, 0, 0],
-                      rgba=list(RGBA), group=GROUP, priority=1, condim=6, friction=[FRICTION, 0.005, ROLLING],
+                      rgba=list(RGBA), group=GROUP, priority=PRIORITY, condim=6, friction=[FRICTION, 0.005, ROLLING],
                       solref=list(SOLREF), mass=0.0)
+
+
+def wet_surfaces(spec: mujoco.MjSpec, geom_names: list[str]) -> None:
+    """Make the named geoms (the table, the non-cup objects' collision geoms) wet surfaces (see module doc)."""
+    for name in geom_names:
+        g = spec.geom(name)
+        g.priority = PRIORITY
+        g.friction = list(WET_FRICTION)
+        g.solref = list(SOLREF)

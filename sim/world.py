@@ -187,6 +187,10 @@ def build_world(scenario: str, seed: int, obstacles: tuple[ObstacleSpec, ...] = 
     cups = [p for p in lay.placements if p.category == "cup"]
     for p in cups:
         liquid.add_liquid(spec, p.id, p.position, p.yaw)
+    if cups:
+        dry = {p.id for p in cups}
+        liquid.wet_surfaces(spec, ["table"] + [g.name for b in spec.bodies if b.name in {p.id for p in lay.placements} - dry
+                                               for g in b.geoms if g.contype != 0])
     add_obstacles(spec, obstacles)
     spec.add_exclude(bodyname1=panda_model.FINGER_BODIES[0], bodyname2=panda_model.FINGER_BODIES[1])
     m = spec.compile()

@@ -24,7 +24,10 @@ taken off the numpy bounds. A pair whose FCL distance is within 5 mm above
 ``d_i`` is therefore asked again each tick. When the
 obstacle list is refreshed (a new scene), an obstacle of the same id and shape
 keeps its pairs' bounds, less how far it moved
-(:meth:`~.obstacles.Obstacle.displacement_to`); any other obstacle's pairs
+(:meth:`~.obstacles.Obstacle.displacement_to`; zero for an obstacle the new
+list reuses, see :func:`~.obstacles.scene_obstacles`); when the refreshed list
+has the same obstacles in the same order (the common case), the pairs
+themselves are kept and only those bounds change. Any other obstacle's pairs
 start from cheap exact bounds at the current pose: for an object, the distance from its bounding-sphere
 centre to the capsule's axis segment minus both radii
 (:func:`~.segments.point_segment_distance_sq`); for the table, the capsule's
@@ -129,10 +132,17 @@ def _fcl_pair(o1: fcl.CollisionObject, o2: fcl.CollisionObject) -> tuple[float, 
 
 @dataclass
 class _Pairs:
-    """Every pair of one obstacle list and ``exclude``: capsule-object, capsule-table, then self pairs."""
+    """Every pair of one obstacle list and ``exclude``: capsule-object, capsule-table, then self pairs.
+
+    The obstacle pairs come in one block per kept obstacle (objects in list order, then the
+    table), ``sizes[b]`` pairs each; ``layout`` (id and geometry per block) is what a refreshed
+    list must match for :meth:`DistanceField._refresh_pairs` to keep the blocks."""
 
     source: list[Obstacle]
     exclude: frozenset[str]
+    kept: list[Obstacle]
+    layout: list[tuple]
+    sizes: list[int]
     robot: np.ndarray  # (n_pairs,) robot capsule of each pair
     other: np.ndarray  # (n_pairs,) other capsule, -1 for an obstacle
     robot_list: list[int]
@@ -140,7 +150,6 @@ class _Pairs:
     obstacles: list[Obstacle | None]  # the obstacle of each pair (None for a self pair)
     bound: np.ndarray  # (n_pairs,) lower bounds L (m)
     n_obstacle_pairs: int
-    blocks: dict[str, tuple[Obstacle, int, int]]  # obstacle id -> (obstacle, first pair, end)
 
 
 class DistanceField:
@@ -167,8 +176,10 @@ class DistanceField:
         self._motion = np.zeros(n + 1)  # per capsule, and 0 for the static obstacles (index n)
         self._delta = np.zeros((n, 2, 3))
         self._delta_rows = self._delta.reshape(2 * n, 3)
-        self._d2 = np.zeros(2 * n)
-        self._d2_a, self._d2_b = self._d2[0::2], self._d2[1::2]
+        self._ones3 = np.ones(3)
+        self._d2 = np.zeros((n, 2))  # |da|^2, |db|^2 per capsule
+        self._d2_rows = self._d2.reshape(2 * n)
+        self._d2_a, self._d2_b = self._d2[:, 0], self._d2[:, 1]
         self._m_caps = self._motion[:-1]
         self._fresh = True
         # Jacobian column masks: row k keeps the joints that move body k; row n (static obstacles) keeps none
@@ -188,16 +199,26 @@ class DistanceField:
         """New pairs: obstacle bounds carried over or fresh, self bounds carried over (module doc)."""
         poser, n = self.poser, len(self.poser.names)
         old = self._pairs
-        blocks_old = old.blocks if old is not None else {}
-        objs = [ob for ob in obstacles if ob.id not in exclude and not ob.is_table]
-        tables = [ob for ob in obstacles if ob.is_table and ob.id not in exclude]
+        kept = [ob for ob in obstacles if ob.id not in exclude and not ob.is_table]
+        kept += [ob for ob in obstacles if ob.is_table and ob.id not in exclude]
+        layout = [(ob.id, ob.geometry) for ob in kept]
+        if old is not None and old.exclude == exclude and old.layout == layout:
+            refreshed = self._refresh_pairs(old, obstacles, kept)
+            if refreshed is not None:
+                return refreshed
+        blocks_old = {}
+        if old is not None:
+            start = 0
+            for ob, size in zip(old.kept, old.sizes):
+                blocks_old[ob.id] = (ob, start, start + size)
+                start += size
         above = np.flatnonzero(self._above_table)
         caps: list[int] = []
         others: list[Obstacle | None] = []
         bounds: list[np.ndarray] = []
-        blocks: dict[str, tuple[Obstacle, int, int]] = {}
+        sizes: list[int] = []
         fresh_objs = []
-        for ob in objs + tables:
+        for ob in kept:
             idx = above if ob.is_table else np.arange(n)
             prev = blocks_old.get(ob.id)
             if prev is not None and prev[2] - prev[1] == len(idx):
@@ -214,7 +235,7 @@ class DistanceField:
             else:
                 fresh_objs.append((len(bounds), ob))
                 bounds.append(np.empty(0))
-            blocks[ob.id] = (ob, len(caps), len(caps) + len(idx))
+            sizes.append(len(idx))
             caps.extend(idx.tolist())
             others.extend([ob] * len(idx))
         if fresh_objs:
@@ -228,10 +249,27 @@ class DistanceField:
         bounds.append(old.bound[old.n_obstacle_pairs:] if old is not None else self._self_bound)
         robot = caps + self._pi.tolist()
         other = [-1] * n_obs + self._pj.tolist()
-        self._pairs = _Pairs(obstacles, exclude, np.array(robot), np.array(other), robot, other,
-                             others + [None] * len(self.self_pairs), np.concatenate(bounds), n_obs, blocks)
+        self._pairs = _Pairs(obstacles, exclude, kept, layout, sizes, np.array(robot), np.array(other), robot, other,
+                             others + [None] * len(self.self_pairs), np.concatenate(bounds), n_obs)
         self.arrays.reserve(len(robot))
         return self._pairs
+
+    def _refresh_pairs(self, old: _Pairs, obstacles: list[Obstacle], kept: list[Obstacle]) -> _Pairs | None:
+        """``old`` updated in place for a refreshed list of the same layout: each block's bounds
+        less how far its obstacle moved (``None``, ``old`` untouched, when a displacement is not finite)."""
+        moved = [0.0 if a is b else a.displacement_to(b) for a, b in zip(old.kept, kept)]
+        if not math.isfinite(sum(moved)):
+            return None
+        per_pair: list[Obstacle | None] = []
+        bound, start = old.bound, 0
+        for ob, size, m in zip(kept, old.sizes, moved):
+            if m:
+                bound[start:start + size] -= m
+            start += size
+            per_pair += [ob] * size
+        per_pair += [None] * len(self.self_pairs)
+        old.source, old.kept, old.obstacles = obstacles, kept, per_pair
+        return old
 
     def _table_bounds(self, ob: Obstacle, idx: np.ndarray) -> np.ndarray:
         """Lowest point of each capsule ``idx`` above the table's top, less the margin (m)."""
@@ -255,8 +293,10 @@ class DistanceField:
             self._fresh = False
             pairs = None
         else:
-            np.subtract(ends, self._prev_ends, out=self._delta)
-            np.einsum("ij,ij->i", self._delta_rows, self._delta_rows, out=self._d2)
+            # m = max(|da|, |db|) per capsule, then L -= m_a + m_b per pair (module doc)
+            delta = np.subtract(ends, self._prev_ends, out=self._delta)
+            np.square(delta, out=delta)
+            np.dot(self._delta_rows, self._ones3, out=self._d2_rows)  # |da|^2, |db|^2: the row sums
             np.maximum(self._d2_a, self._d2_b, out=self._m_caps)
             np.sqrt(self._m_caps, out=self._m_caps)
             if pairs is not None:
@@ -281,10 +321,11 @@ class DistanceField:
             d = dist(caps[i], caps[j] if ob is None else ob.obj, req, res)
             bound[k] = d - tol
             if d < infl:
+                p_robot, p_other = res.nearest_points
                 if ob is None:
-                    out.add(d, res.nearest_points[0], res.nearest_points[1], i, j, names[j], centre[j].copy())
+                    out.add(d, p_robot, p_other, i, j, names[j], centre[j].copy())
                 else:
-                    out.add(d, res.nearest_points[0], res.nearest_points[1], i, -1, ob.id, ob.centre)
+                    out.add(d, p_robot, p_other, i, -1, ob.id, ob.centre)
         out.flush()
         return out
 
@@ -299,7 +340,10 @@ class DistanceField:
         ``p_a - p_b``; so ``J_n = (n.v_c + (p_a x n).w_c) (M_a - M_b)_c`` with
         the 0/1 masks ``M`` of the joints that move each body (``M_b = 0`` for a
         static obstacle): one cross product per row. The normals are computed
-        here, for the rows taken, as in :func:`~.witnesses.unit_normals`.
+        here, for the rows taken, as in :func:`~.witnesses.unit_normals`. The
+        per-row 3-vector algebra (normal, cross product) runs on Python floats:
+        for the few rows of a tick it costs less than a dozen small numpy calls;
+        the rows then meet the Jacobian in one product.
         """
         k = min(w.count, max_rows, out.capacity)
         out.count = k
@@ -307,18 +351,24 @@ class DistanceField:
             return out
         if self._xbuf.shape[0] < k:
             self._xbuf = np.zeros((k, 6))
+        # the witnesses are sorted, closest first
+        P, Q, D = w.p_robot[:k].tolist(), w.p_other[:k].tolist(), w.distance[:k].tolist()
+        N = []
+        for p, o, d in zip(P, Q, D):
+            nx, ny, nz = p[0] - o[0], p[1] - o[1], p[2] - o[2]
+            s = math.sqrt(nx * nx + ny * ny + nz * nz)
+            if s < 1e-9:  # touching: the normals from the centres (unit_normals)
+                unit_normals(w, self.poser.centre)
+                N = w.normal[:k].tolist()
+                break
+            s = math.copysign(s, d)  # n = sign(d) (p_a - p_b) / |p_a - p_b|
+            N.append((nx / s, ny / s, nz / s))
         X = self._xbuf[:k]
-        N, P, dist = X[:, :3], w.p_robot[:k], w.distance[:k]  # the witnesses are sorted, closest first
-        np.subtract(P, w.p_other[:k], out=N)
-        norm = np.sqrt(np.einsum("ij,ij->i", N, N))
-        if norm.min() < 1e-9:
-            unit_normals(w, self.poser.centre)
-            N[:] = w.normal[:k]
-        else:
-            N /= np.copysign(norm, dist)[:, None]
-        _cross_rows(P, N, X[:, 3:])
-        np.multiply(X @ self.kin.world_jacobian(), self._mask_diff[w.robot[:k], w.other[:k]], out=out.rate[:k])
-        out.distance[:k] = dist
+        # rows [n, p_a x n]
+        X[:] = [(nx, ny, nz, p[1] * nz - p[2] * ny, p[2] * nx - p[0] * nz, p[0] * ny - p[1] * nx)
+                for (nx, ny, nz), p in zip(N, P)]
+        np.multiply(X.dot(self.kin.world_jacobian()), self._mask_diff[w.robot[:k], w.other[:k]], out=out.rate[:k])
+        out.distance[:k] = D
         return out
 
     # -- object views (tests, diagnostics) --------------------------------------------------
@@ -341,14 +391,6 @@ class DistanceField:
             Jb = None if w.other_frame is None else self.kin.point_jacobian(w.other_frame, w.p_other)
             rows.append(CollisionRow(w.distance, w.normal, Ja, Jb))
         return rows
-
-
-_I1, _I2 = np.array([1, 2, 0]), np.array([2, 0, 1])
-
-
-def _cross_rows(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
-    """Row-wise ``a x b`` of (k, 3) arrays into ``out``: ``a_(i+1) b_(i+2) - a_(i+2) b_(i+1)``."""
-    np.subtract(a.take(_I1, axis=1) * b.take(_I2, axis=1), a.take(_I2, axis=1) * b.take(_I1, axis=1), out=out)
 
 
 def minimum_distance(witnesses: list[Witness] | WitnessArrays) -> float:

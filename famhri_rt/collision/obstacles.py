@@ -8,6 +8,12 @@ The table is a thin box (``thickness`` m) whose top face is at
 ``table_height``, large enough to cover the workspace. Each obstacle carries a
 bounding sphere (centre, radius in m) for the prefilter, and its shape, size
 and yaw, so that a later scene can tell how far the same obstacle moved.
+
+A new scene arrives every few ticks and most of its objects have not moved:
+:func:`scene_obstacles` given the previous list reuses each obstacle whose
+object is unchanged (same id, shape, size, centre and yaw; the FCL object
+included), and returns the previous list itself when nothing changed, so that
+the distance field keeps its pairs untouched.
 """
 
 from __future__ import annotations
@@ -46,7 +52,7 @@ class Obstacle:
         if not self.geometry or self.geometry != other.geometry or self.is_table != other.is_table:
             return math.inf
         d = other.centre - self.centre
-        return math.sqrt(float(d @ d)) + 2.0 * abs(math.sin(0.5 * (other.yaw - self.yaw))) * self.radius
+        return math.sqrt(d.dot(d)) + 2.0 * abs(math.sin(0.5 * (other.yaw - self.yaw))) * self.radius
 
 
 def _yaw(yaw: float) -> np.ndarray:
@@ -68,17 +74,44 @@ def object_obstacle(o: SceneObject) -> Obstacle:
                     geometry=(o.shape, *map(float, o.size)), yaw=float(o.yaw))
 
 
+def _table_centre(height: float, thickness: float) -> list[float]:
+    """Centre (m) of the slab whose top is at ``height``."""
+    return [0.0, 0.0, height - thickness / 2.0]
+
+
 def table_obstacle(height: float, half_extent: float = 1.5, thickness: float = 0.02) -> Obstacle:
     """The table top as a ``2 half_extent`` square slab whose top is at ``height`` (m)."""
-    p = np.array([0.0, 0.0, height - thickness / 2.0])
+    p = np.array(_table_centre(height, thickness))
     geom = fcl.Box(2.0 * half_extent, 2.0 * half_extent, thickness)
     return Obstacle(TABLE_ID, fcl.CollisionObject(geom, fcl.Transform(np.eye(3), p)), p,
                     math.sqrt(2.0) * half_extent + thickness, is_table=True,
                     geometry=("table", float(half_extent), float(thickness)))
 
 
-def scene_obstacles(scene: Scene, exclude: frozenset[str] = frozenset()) -> list[Obstacle]:
-    """The table and every scene object whose id is not in ``exclude``."""
-    obs = [table_obstacle(scene.table_height)]
-    obs.extend(object_obstacle(o) for o in scene.objects if o.id not in exclude)
+def _unchanged(ob: Obstacle, o: SceneObject) -> bool:
+    """True when ``ob`` is exactly the obstacle :func:`object_obstacle` would make of ``o``."""
+    return (ob.id == o.id and not ob.is_table and ob.geometry == (o.shape, *map(float, o.size))
+            and ob.yaw == float(o.yaw) and ob.centre.tolist() == [float(x) for x in o.position])
+
+
+def scene_obstacles(scene: Scene, exclude: frozenset[str] = frozenset(),
+                    previous: list[Obstacle] | None = None) -> list[Obstacle]:
+    """The table and every scene object whose id is not in ``exclude``.
+
+    With ``previous`` (the list of the last scene), unchanged obstacles are reused, and
+    ``previous`` itself is returned when every obstacle is unchanged (module doc).
+    """
+    objects = [o for o in scene.objects if o.id not in exclude]
+    if previous is None:
+        return [table_obstacle(scene.table_height)] + [object_obstacle(o) for o in objects]
+    old = {ob.id: ob for ob in previous}
+    table = old.get(TABLE_ID)
+    if table is None or table.centre.tolist() != _table_centre(scene.table_height, table.geometry[2]):
+        table = table_obstacle(scene.table_height)
+    obs = [table]
+    for o in objects:
+        ob = old.get(o.id)
+        obs.append(ob if ob is not None and _unchanged(ob, o) else object_obstacle(o))
+    if len(obs) == len(previous) and all(a is b for a, b in zip(obs, previous)):
+        return previous
     return obs

@@ -14,8 +14,16 @@ in their joint's frame, ``a^J = jMf a'``, and posed from the joint placements
 each), so the poser reads it through a single strided ``(n_joints, 4, 3)``
 view ``G_j = [R_j^T; t_j^T]``: a homogeneous row ``[p^T 1]`` maps to
 ``[p^T 1] G_j = (R_j p + t_j)^T``, and all end points of all capsules come out
-of one batched product ``[a^J 1; b^J 1; m^J 1] G_j`` (``m`` the midpoint, the
-FCL frame's origin), with no per-joint Python call.
+of one product ``[a^J 1; b^J 1; m^J 1] G_j`` (``m`` the midpoint, the FCL
+frame's origin), with no per-joint Python call. The same product poses the
+FCL frame's rotation: a direction row ``[e^T 0]`` maps to ``(R_j e)^T``, so the
+rows ``[x^J 0; y^J 0; z^J 0]`` (the capsule frame's axes in the joint frame,
+the columns of ``L^J``) give ``(R_j L^J)^T``, the transpose of the rotation FCL
+is handed (:meth:`CapsulePoser.place`). The six rows ``P_i`` of capsule ``i``
+sit in one block matrix ``P`` (6 rows per capsule, 4 columns per joint, block
+``(i, j_i)`` = ``P_i``, zeros elsewhere), so that ``P [G_0; G_1; ...]``, one
+matrix product with the placements stacked as they lie in memory, gives every
+row ``P_i G_{j_i}`` at once.
 The layout is checked against ``oMi[j]`` at construction; a model whose data
 does not match falls back to copying the placements joint by joint.
 """
@@ -95,30 +103,41 @@ class CapsulePoser:
         #: parent joint of each body (0 = universe), the index into the joint placements
         self.joint = np.array([int(f.parentJoint) for f in frames])
         jMf = [f.placement for f in frames]
-        # end points and midpoint [x y z 1] in the joint frame at a zero opening, and the finger axis (hand y) there
-        self._P0 = np.ones((n, 3, 4))
+        #: rotation of each FCL capsule frame relative to its joint frame
+        self.local_rotation = np.array([M.rotation @ L.rotation for M, L in zip(jMf, self._local)])
+        # rows in the joint frame at a zero opening: end points and midpoint [x y z 1], then the
+        # FCL frame's axes [e 0] (the columns of local_rotation); and the finger axis (hand y) there
+        self._P0 = np.zeros((n, 6, 4))
+        self._P0[:, :3, 3] = 1.0
         self._P0[:, 0, :3] = [M.act(a) for M, a in zip(jMf, self._a)]
         self._P0[:, 1, :3] = [M.act(b) for M, b in zip(jMf, self._b)]
         self._P0[:, 2, :3] = 0.5 * (self._P0[:, 0, :3] + self._P0[:, 1, :3])
+        self._P0[:, 3:, :3] = self.local_rotation.transpose(0, 2, 1)
         self._ey = np.array([M.rotation[:, 1] for M in jMf])
-        #: rotation of each FCL capsule frame relative to its joint frame
-        self.local_rotation = np.array([M.rotation @ L.rotation for M, L in zip(jMf, self._local)])
         self._P = self._P0.copy()
         self._width = 0.0
         self._G = _joint_placements_view(kin)
-        self._Gcopy = np.zeros((len(kin.data.oMi), 4, 3))
-        self._Gsel = np.zeros((n, 4, 3))
-        self._points = np.zeros((n, 3, 3))
+        nj = len(kin.data.oMi)
+        self._Gcopy = np.zeros((nj, 4, 3))
+        self._P_block = np.zeros((n, 6, nj, 4))  # P_i in block (i, j_i) (module doc), as (6 n, 4 nj)
+        self._P_block[np.arange(n), :, self.joint] = self._P0
+        self._P_rows = self._P_block.reshape(6 * n, 4 * nj)
+        self._fingers = np.flatnonzero(self._sign)
+        self._points = np.zeros((n, 6, 3))
+        self._points_rows = self._points.reshape(6 * n, 3)
         #: posed end points ``a``, ``b`` and midpoints (views into one buffer, m, base frame)
         self.a, self.b, self.centre = self._points[:, 0], self._points[:, 1], self._points[:, 2]
         self._ends = self._points[:, :2]
+        self._frames_T = self._points[:, 3:]  # (R_j L^J)^T per capsule: the FCL rotations, transposed
         self.half_length = 0.5 * np.linalg.norm(self._b - self._a, axis=1)
         self.sphere_radius = self.half_length + self.radius
 
     def _set_width(self, gripper_width: float) -> None:
         if gripper_width != self._width:
             shift = (0.5 * gripper_width * self._sign)[:, None] * self._ey
-            self._P[:, :, :3] = self._P0[:, :, :3] + shift[:, None, :]
+            self._P[:, :3, :3] = self._P0[:, :3, :3] + shift[:, None, :]  # points move, axes do not
+            f = self._fingers
+            self._P_block[f, :, self.joint[f]] = self._P[f]
             self._width = gripper_width
 
     def placements(self) -> np.ndarray:
@@ -132,11 +151,12 @@ class CapsulePoser:
         return G
 
     def pose_into(self, gripper_width: float = 0.08) -> None:
-        """Fill :attr:`a`, :attr:`b` and :attr:`centre` in place (m, base frame): one batched product."""
+        """Fill :attr:`a`, :attr:`b`, :attr:`centre` (m, base frame) and the FCL frames'
+        rotations in place: one matrix product (module doc)."""
         if gripper_width != self._width:
             self._set_width(gripper_width)
-        self.placements().take(self.joint, axis=0, out=self._Gsel)
-        np.matmul(self._P, self._Gsel, out=self._points)
+        G = self.placements()
+        np.dot(self._P_rows, G.reshape(4 * len(G), 3), out=self._points_rows)
 
     @property
     def axis(self) -> np.ndarray:
@@ -145,13 +165,12 @@ class CapsulePoser:
 
     def place(self, obj: fcl.CollisionObject, i: int) -> None:
         """Set ``obj`` (capsule ``i``'s FCL object) to its pose of the last :meth:`pose_into`."""
-        obj.setRotation(np.dot(self._Gsel[i, :3].T, self.local_rotation[i]))
+        obj.setRotation(self._frames_T[i].T)
         obj.setTranslation(self.centre[i])
 
     def fcl_rotation(self, i: int) -> np.ndarray:
         """Rotation (3x3) of capsule ``i``'s FCL frame in the base frame, after :meth:`pose_into`."""
-        G = self.placements()[self.joint[i]]
-        return G[:3].T @ self.local_rotation[i]
+        return self._frames_T[i].T.copy()
 
     def fcl_placement(self, i: int, gripper_width: float = 0.08) -> tuple[np.ndarray, np.ndarray]:
         """Rotation and translation of capsule ``i``'s FCL frame in the base frame."""

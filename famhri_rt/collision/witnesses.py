@@ -10,18 +10,21 @@ robot point,
 
 or, when the two points coincide (``|.| < 1e-9`` m, touching), the direction
 between the two bodies' centres; ``(0, 0, 1)`` if even that vanishes
-(:func:`unit_normals`). Pairs are appended to short Python lists during the
-FCL loop and written to the arrays by one :meth:`WitnessArrays.flush`, so a
-tick costs a handful of array writes whatever the number of pairs. The arrays
-are overwritten every tick; they grow only when the scene has more obstacles
-than they hold.
+(:func:`unit_normals`). Each pair is staged as one tuple during the FCL loop
+and the tuples are written to the arrays by one :meth:`WitnessArrays.flush`
+(sorted by distance, then one write per field), so a tick costs a handful of
+array writes whatever the number of pairs. The arrays are overwritten every
+tick; they grow only when the scene has more obstacles than they hold.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from operator import itemgetter
 
 import numpy as np
+
+_BY_DISTANCE = itemgetter(0)
 
 
 @dataclass
@@ -37,11 +40,9 @@ class WitnessArrays:
     other_id: list[str] = field(default_factory=list)
     other_centre: list[np.ndarray] = field(default_factory=list)
     count: int = 0
-    _d: list[float] = field(default_factory=list, repr=False)
-    _pr: list[np.ndarray] = field(default_factory=list, repr=False)
-    _po: list[np.ndarray] = field(default_factory=list, repr=False)
-    _r: list[int] = field(default_factory=list, repr=False)
-    _o: list[int] = field(default_factory=list, repr=False)
+    #: staged pairs ``(d, p_robot, p_other, robot, other, other_id, centre_other)``
+    _staged: list[tuple] = field(default_factory=list, repr=False)
+    _min: float = float("inf")
 
     @classmethod
     def empty(cls, capacity: int) -> WitnessArrays:
@@ -65,41 +66,36 @@ class WitnessArrays:
     def clear(self) -> None:
         """No pairs."""
         self.count = 0
-        for x in (self.other_id, self.other_centre, self._d, self._pr, self._po, self._r, self._o):
-            x.clear()
+        self._min = float("inf")
+        self._staged.clear()
 
     def add(self, d: float, p_robot: np.ndarray, p_other: np.ndarray, robot: int, other: int, other_id: str,
             centre_other: np.ndarray) -> None:
         """Stage one pair (written by :meth:`flush`; the normal by :func:`unit_normals`)."""
-        self._d.append(d)
-        self._pr.append(p_robot)
-        self._po.append(p_other)
-        self._r.append(robot)
-        self._o.append(other)
-        self.other_id.append(other_id)
-        self.other_centre.append(centre_other)
+        self._staged.append((d, p_robot, p_other, robot, other, other_id, centre_other))
 
     def flush(self) -> None:
         """Write the staged pairs into rows ``[0, count)``, closest first (ties in staging order)."""
-        m = self.count = len(self._d)
-        if m == 1:
-            self.distance[0], self.p_robot[0], self.p_other[0] = self._d[0], self._pr[0], self._po[0]
-            self.robot[0], self.other[0] = self._r[0], self._o[0]
-        elif m:
-            d = self._d
-            order = sorted(range(m), key=d.__getitem__)
-            self.distance[:m] = [d[i] for i in order]
-            self.p_robot[:m] = [self._pr[i] for i in order]
-            self.p_other[:m] = [self._po[i] for i in order]
-            self.robot[:m] = [self._r[i] for i in order]
-            self.other[:m] = [self._o[i] for i in order]
-            ids, centres = self.other_id, self.other_centre
-            self.other_id[:] = [ids[i] for i in order]
-            self.other_centre[:] = [centres[i] for i in order]
+        staged = self._staged
+        m = self.count = len(staged)
+        if m == 0:
+            return
+        if m == 1:  # the common case: row writes, no sequence to unpack
+            d0, pr0, po0, r0, o0, id0, centre0 = staged[0]
+            self._min = d0
+            self.distance[0], self.p_robot[0], self.p_other[0], self.robot[0], self.other[0] = d0, pr0, po0, r0, o0
+            self.other_id[:], self.other_centre[:] = (id0,), (centre0,)
+            return
+        staged.sort(key=_BY_DISTANCE)  # stable
+        d, pr, po, r, o, ids, centres = zip(*staged)
+        self._min = d[0]
+        self.distance[:m], self.p_robot[:m], self.p_other[:m] = d, pr, po
+        self.robot[:m], self.other[:m] = r, o
+        self.other_id[:], self.other_centre[:] = ids, centres
 
     def minimum(self) -> float:
-        """Smallest distance (m), ``inf`` when there is no pair."""
-        return min(self._d) if self._d else float("inf")
+        """Smallest distance (m) after :meth:`flush`, ``inf`` when there is no pair."""
+        return self._min
 
 
 def unit_normals(w: WitnessArrays, centres: np.ndarray) -> None:

@@ -13,7 +13,10 @@ command is the configuration the next tick starts from, so the distances and
 the diff-IK of that tick reuse it (:meth:`PandaKinematics.update` skips a
 repeated ``q``). Witnesses and damper rows stay in preallocated arrays
 (:class:`WitnessArrays`, :class:`DamperRows`), and only the rows the QP takes
-(the ``max_collision_rows`` closest) are built.
+(the ``max_collision_rows`` closest) are built. A new scene reuses the
+obstacles that did not move (:func:`scene_obstacles` with the previous list),
+so the distance field keeps its pairs and bounds; the workspace box and the
+Cartesian speed bound are kept as plain floats for the monitors.
 """
 
 from __future__ import annotations
@@ -67,16 +70,18 @@ class Controller:
         self.exclude: frozenset[str] = frozenset()
         self.gripper_width = 0.08
         self._rows = DamperRows.empty(max(cfg.diffik.max_collision_rows, 1), kin.nq)
+        self._v_max = min(cfg.speed_factor * cfg.motion.v_max, 1.7)  # m/s, the Cartesian speed monitor's bound
         self._tcp_p = kin.data.oMf[kin.tcp_id].translation  # live view
+        self.obstacles: list[Obstacle] = []
         self.set_scene(scene)
 
     def set_scene(self, scene: Scene) -> None:
         """Use the newest perceived scene for obstacles and the workspace."""
         self.scene = scene
-        self.obstacles: list[Obstacle] = scene_obstacles(scene)
+        self.obstacles = scene_obstacles(scene, previous=self.obstacles)  # unchanged obstacles kept
         m = self.cfg.workspace_margin
-        self._ws_lo = np.asarray(scene.workspace.min) - m
-        self._ws_hi = np.asarray(scene.workspace.max) + m
+        self._ws_lo = tuple(float(v) - m for v in scene.workspace.min)
+        self._ws_hi = tuple(float(v) + m for v in scene.workspace.max)
 
     def set_target(self, p: np.ndarray, R: np.ndarray, limits: MotionLimits | None = None) -> None:
         """Start a straight segment to ``(p, R)`` from the current reference state."""
@@ -107,7 +112,7 @@ class Controller:
         tcp = self._tcp_p.copy()
         fault = (
             self.monitor.check(k, cmd.q, cmd.dq)
-            or check_cartesian_speed(k, J[:3] @ cmd.dq, min(cfg.speed_factor * cfg.motion.v_max, 1.7))
+            or check_cartesian_speed(k, J[:3].dot(cmd.dq), self._v_max)
             or check_workspace(k, tcp, self._ws_lo, self._ws_hi)
             or check_min_distance(k, d_min, cfg.min_distance)
         )

@@ -22,6 +22,7 @@ and the run ends with a report. Nothing raises out of the loop.
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -219,12 +220,13 @@ class Executor:
                 self.blocked_by = pre.blocked_by
                 raise _Stopped(Fault(FLT518_SWEPT_COLLISION, self.k, {"step": float(seg.step), "clearance_m": pre.clearance}))
             self.ctrl.q_nom = pre.q_goal
-            limits = self.ctrl.reference.limits if seg.speed is None else replace(self.ctrl.reference.limits, v_max=min(seg.speed, cfg.motion.v_max))
+            limits = replace(cfg.motion, v_max=min(seg.speed or cfg.motion.v_max, cfg.motion.v_max),
+                             w_max=min(seg.turn_speed or cfg.motion.w_max, cfg.motion.w_max))
             ref = self.ctrl.reference.state
             length = float(np.linalg.norm(seg.position - ref.p))
             angle = float(np.linalg.norm(log3(seg.rotation @ ref.R.T)))
             budget = length / limits.v_max + angle / limits.w_max + cfg.segment_slack
-            self.ctrl.set_target(seg.position, seg.rotation, limits if seg.speed is not None else cfg.motion)
+            self.ctrl.set_target(seg.position, seg.rotation, limits)
             end = self.k + int(budget / cfg.dt)
             while not self._arrived(seg):
                 if self.k > end:
@@ -240,8 +242,10 @@ class Executor:
     def _check_blocked(self) -> None:
         """FLT520 when a proxy sits at the dampers' safety distance while the TCP lags its reference."""
         out, cfg = self.last, self.cfg
-        lag = float(np.linalg.norm(out.reference.p - out.tcp))
-        if out.min_distance < cfg.diffik.dampers.d_safe + cfg.blocked_distance and lag > cfg.blocked_lag:
+        if out.min_distance >= cfg.diffik.dampers.d_safe + cfg.blocked_distance:
+            return
+        lag = math.dist(out.reference.p, out.tcp)
+        if lag > cfg.blocked_lag:
             raise _Stopped(Fault(FLT520_PATH_BLOCKED, self.k, {"distance_m": out.min_distance, "lag_m": lag}))
 
     def _arrived(self, seg: Segment) -> bool:

@@ -11,6 +11,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -38,7 +39,7 @@ class Recorder:
         if d_min < self.min_distance:
             self.min_distance = d_min
         if tcp is not None and transit:
-            self.tracking.append(float(np.linalg.norm(tcp - ref)))
+            self.tracking.append(math.dist(tcp.tolist(), ref.tolist()))  # |p_tcp - p_ref| (m)
         if k % self.every == 0:
             self.t.append(t)
             self.q.append(q.copy())

@@ -2,7 +2,9 @@
 
 The segment's Cartesian path (position on the straight line, orientation
 slerped on the same parameter, as the reference moves) is sampled at
-``samples`` points; each is solved with casadi/IPOPT under the joint limits,
+``samples`` points, more for a long or a large turn (one per ``max_step`` m
+and one per ``max_turn`` rad, so a 40 cm carry is followed in 5 cm steps and
+a pour tilt in 20 degree steps); each is solved with casadi/IPOPT under the joint limits,
 seeded from the previous sample's solution (so the samples follow one
 continuous branch, as the diff-IK does). The last solution becomes the
 diff-IK's posture target for the segment, and every sampled configuration is
@@ -43,16 +45,19 @@ class SegmentCheck:
 class SegmentChecker:
     """Holds the IK problem and the mesh checker; :meth:`check` per move segment."""
 
-    def __init__(self, ik: PandaIK, swept: SweptChecker, samples: int = 3) -> None:
-        self.ik, self.swept, self.samples = ik, swept, samples
+    def __init__(self, ik: PandaIK, swept: SweptChecker, samples: int = 3, max_step: float = 0.05,
+                 max_turn: float = np.deg2rad(20.0)) -> None:
+        self.ik, self.swept, self.samples, self.max_step, self.max_turn = ik, swept, samples, max_step, max_turn
 
     def check(self, seg: Segment, q_now: np.ndarray, scene: Scene, gripper_width: float, p_now: np.ndarray,
               R_now: np.ndarray) -> SegmentCheck:
         """IK goal and mesh clearance of ``seg`` from ``q_now`` (rad) at the TCP pose ``(p_now, R_now)``."""
         rotvec = log3(seg.rotation @ R_now.T)
         path, q = [], q_now
-        for k in range(1, self.samples + 1):
-            f = k / self.samples
+        n = max(self.samples, int(np.ceil(np.linalg.norm(seg.position - p_now) / self.max_step)),
+                int(np.ceil(np.linalg.norm(rotvec) / self.max_turn)))
+        for k in range(1, n + 1):
+            f = k / n
             r = self.ik.solve(p_now + f * (seg.position - p_now), exp3(f * rotvec) @ R_now, [q, READY_Q])
             if not r.success:
                 return SegmentCheck(None, float("nan"))

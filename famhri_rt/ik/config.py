@@ -18,7 +18,8 @@ class DiffIKConfig:
     - ``damping`` (``lambda_0``) and ``damping_max``, ``manipulability_threshold``:
       ``lambda^2 = lambda_0^2 + lambda_max^2 (1 - m / m_0)^2`` when the
       manipulability ``m < m_0`` (Nakamura's singularity-robust damping);
-    - ``posture_weight``, ``k_posture`` (1/s): pull toward ``q_nom`` along the null space;
+    - ``posture_weight``, ``k_posture`` (1/s), ``posture_speed_max`` (rad/s): pull toward ``q_nom``
+      along the (unit) null-space direction, its speed capped;
     - ``q_margin`` (rad), ``k_limit`` (1/s): joint-position bounds as velocity bounds;
     - ``velocity_factor``, ``acceleration_factor``: fractions of the Panda table;
     - ``max_collision_rows``, ``slack_weight``: damper rows and their shared slack.
@@ -34,6 +35,7 @@ class DiffIKConfig:
     manipulability_threshold: float = 0.01
     posture_weight: float = 0.1
     k_posture: float = 1.0
+    posture_speed_max: float = 0.3
     q_margin: float = 0.05
     k_limit: float = 20.0
     velocity_factor: float = 0.9
@@ -52,5 +54,6 @@ class DiffIKConfig:
         for name in ("velocity_factor", "acceleration_factor"):
             if not 0.0 < getattr(self, name) <= 1.0:
                 raise DiffIKConfigError(f"{name} must be in (0, 1], got {getattr(self, name)}")
-        if self.max_collision_rows < 0 or self.q_margin < 0.0 or self.damping < 0.0 or self.posture_weight < 0.0:
-            raise DiffIKConfigError("max_collision_rows, q_margin, damping and posture_weight must be >= 0")
+        if (self.max_collision_rows < 0 or self.q_margin < 0.0 or self.damping < 0.0 or self.posture_weight < 0.0
+                or self.posture_speed_max < 0.0):
+            raise DiffIKConfigError("max_collision_rows, q_margin, damping, posture_weight and posture_speed_max must be >= 0")

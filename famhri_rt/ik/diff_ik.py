@@ -5,7 +5,7 @@ the collision rows and exists only when ``max_collision_rows > 0``. The cost
 (handed to OSQP as ``1/2 x^T P x + g^T x`` with ``P = 2 H``, or equivalently
 ``P = H`` after halving the whole cost, which is what is sent) is
 
-    ||J dq - v_des||^2_W + lambda^2 ||dq||^2 + w_p (n^T (dq - k_p (q_nom - q)))^2 + rho s^2
+    ||J dq - v_des||^2_W + lambda^2 ||dq||^2 + w_p (n^T dq - sat(k_p n^T (q_nom - q)))^2 + rho s^2
 
 - ``v_des = [v_ref + K_p (p_ref - p);  w_ref + K_r log(R_ref R^T)]``: the
   reference twist as feed-forward plus the pose error (m, rad) as feedback;
@@ -16,7 +16,11 @@ the collision rows and exists only when ``max_collision_rows > 0``. The cost
   6x6 minors ``n_i = (-1)^i det(J without column i)`` (the generalised cross
   product, ``J n = 0``), and by Cauchy-Binet ``|n|^2 = det(J J^T)``, so the
   same seven determinants give the manipulability. The posture pull toward
-  ``q_nom`` acts only along ``n`` and never fights the tracking; it also fixes
+  ``q_nom`` acts only along ``n`` and never fights the tracking, at a speed
+  saturated at ``posture_speed_max`` (``sat``): a far ``q_nom`` is approached
+  at a bounded self-motion speed, since fast self-motion (joints 1 and 3
+  swinging against each other at 1-2 rad/s) costs centimetres of tracking on
+  the real dynamics even though it leaves the kinematic TCP still; it also fixes
   the self-motion that would otherwise be decided by solver noise (seen as
   acceleration spikes of opposite joints 1 and 3 at rest). Near a singularity
   ``n`` shrinks with the manipulability and the damping takes over.
@@ -144,7 +148,6 @@ class DiffIK:
         self._Jaug, self._vaug = self._Jv[:, :_N], self._Jv[:, _N]
         self._sqrt_wp = math.sqrt(c.posture_weight)
         self._n_prev = np.zeros(_N)
-        self._v_des = np.zeros(6)
         self._sqrt_w = np.sqrt(self._w)[:, None]
         self._G = np.zeros((_N + 1, _N + 1))  # [Jaug | vaug]^T [Jaug | vaug] = [[H - lambda^2 I, -g]; [., .]]
         self._H_diag = self._G.reshape(-1)[: _N * (_N + 2): _N + 2]
@@ -155,12 +158,13 @@ class DiffIK:
         self._qv7, self._l7, self._u7 = self._qv[:_N], self._l[:_N], self._u[:_N]
         tcp = kinematics.data.oMf[kinematics.tcp_id]
         self._tcp_p, self._tcp_R = tcp.translation, tcp.rotation  # live views: they follow every update
-        self._v_lin, self._v_ang = self._v_des[:3], self._v_des[3:]
         self._Ja6, self._va6 = self._Jaug[:6], self._vaug[:6]
-        self._sqrt_w6 = self._sqrt_w[:, 0].copy()
+        self._sqrt_w6 = self._sqrt_w[:, 0].tolist()
+        self._gains6 = [c.k_position] * 3 + [c.k_rotation] * 3
         self._rho = c.dampers.xi / (c.dampers.d_influence - c.dampers.d_safe)
         self._solver: osqp.OSQP | None = None
         self._ext = None
+        self._sol = self._info = None  # the compiled solver's persistent solution and info objects
         self._a_dirty = True
         self._had_rows = False
 
@@ -211,7 +215,10 @@ class DiffIK:
             if k == 0 and self._n_rows == 0:
                 return 0
             rate, dist = collisions.rate[:k], collisions.distance[:k]
-            if k and not (dist.max() < c.dampers.d_influence and math.isfinite(sum(rate.ravel().tolist()))):
+            # all finite (a NaN or inf propagates through the sums) and below d_i
+            d_list = dist.tolist()
+            if k and not (math.isfinite(sum(d_list) + sum(rate.ravel().tolist()))
+                          and max(d_list) < c.dampers.d_influence):
                 ok = (dist < c.dampers.d_influence) & np.isfinite(rate).all(axis=1)
                 rate, dist = rate[ok], dist[ok]
                 k = len(dist)
@@ -243,28 +250,26 @@ class DiffIK:
         c = self.cfg
         J = self.kin.tcp_jacobian(q)
         e_p = np.subtract(ref.p, self._tcp_p, out=self._e_p)
-        e_r = pin.log3(np.matmul(ref.R, self._tcp_R.T, out=self._R_err))
-        v_lin, v_ang = self._v_lin, self._v_ang
-        np.multiply(e_p, c.k_position, out=v_lin)
-        v_lin += ref.v
-        np.multiply(e_r, c.k_rotation, out=v_ang)
-        v_ang += ref.w
+        e_r = pin.log3(np.dot(ref.R, self._tcp_R.T, out=self._R_err))
+        e, twist = e_p.tolist() + e_r.tolist(), ref.v.tolist() + ref.w.tolist()
+        # sqrt(W) v_des with v_des = [v_ref; w_ref] + K [e_p; e_r], six floats (module doc)
+        self._va6[:] = [sw * (k * ei + ti) for sw, k, ei, ti in zip(self._sqrt_w6, self._gains6, e, twist)]
         n, self.manipulability, lam2 = self._null_space(J)
         # H = J^T W J + w_p n n^T + lambda^2 I and g = -(J^T W v_des + w_p k_p (n^T (q_nom - q)) n),
         # both from one product of the stacked [Jaug | vaug] = [sqrt(W) J, sqrt(W) v_des; sqrt(w_p) n^T, sqrt(w_p) k_p n^T (q_nom - q)].
         Ja, va, G = self._Jaug, self._vaug, self._G
         np.multiply(J, self._sqrt_w, out=self._Ja6)
         np.multiply(n, self._sqrt_wp, out=Ja[6])
-        np.multiply(self._sqrt_w6, self._v_des, out=self._va6)
         np.subtract(q_nom, q, out=self._dq_nom)
-        va[6] = (self._sqrt_wp * c.k_posture) * n.dot(self._dq_nom)
-        np.matmul(self._Jv.T, self._Jv, out=G)
+        pull = c.k_posture * n.dot(self._dq_nom)  # self-motion speed (rad/s) toward q_nom, capped
+        va[6] = self._sqrt_wp * min(max(pull, -c.posture_speed_max), c.posture_speed_max)
+        np.dot(self._Jv.T, self._Jv, out=G)
         self._H_diag += lam2
         G.take(self._h_flat, out=self._Px28)
         np.negative(self._minus_g, out=self._qv7)
         relaxed = self._bounds.into(q, dq_prev, self._l7, self._u7)
         n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
-        ep, er = math.sqrt(e_p.dot(e_p)), math.sqrt(e_r.dot(e_r))
+        ep, er = math.hypot(*e[:3]), math.hypot(*e[3:])
         if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._qv.tolist())):
             return DiffIKResult(dq_prev.copy(), DiffIKStatus.FAILED, ep, er, math.nan, relaxed, n_rows)
         try:
@@ -277,7 +282,7 @@ class DiffIK:
         if status in (DiffIKStatus.INFEASIBLE, DiffIKStatus.FAILED):
             return DiffIKResult(dq_prev.copy(), status, ep, er, math.nan, relaxed, n_rows)
         slack = float(x[_N]) if self._nx > _N else 0.0
-        return DiffIKResult(x[:_N].copy(), status, ep, er, slack, relaxed, n_rows)
+        return DiffIKResult(x[:_N], status, ep, er, slack, relaxed, n_rows)  # x is the solver's fresh copy
 
     def _solve(self, Px: np.ndarray) -> tuple[np.ndarray, int]:
         """Set up on the first call, then update values and solve warm-started.
@@ -295,15 +300,19 @@ class DiffIK:
             self._solver = osqp.OSQP()
             self._solver.setup(self._P, self._qv, self._A, self._l, self._u, **OSQP_SETTINGS)
             self._ext = getattr(self._solver, "_solver", None)
+            if self._ext is not None:
+                self._sol, self._info = self._ext.solution, self._ext.info
             self._a_dirty = False
             res = self._solver.solve(raise_error=False)
             return res.x, int(res.info.status_val)
         self._a_dirty = False
         if self._ext is not None:
-            self._ext.update_data_vec(q=self._qv, l=self._l, u=self._u)
-            self._ext.update_data_mat(P_x=Px, P_i=None, A_x=Ax, A_i=None)
+            # q, l, u and P_x, P_i, A_x, A_i (positional: cheaper to parse); a non-zero code means OSQP
+            # rejected the data and kept the old problem, whose solution must not be sent
+            if self._ext.update_data_vec(self._qv, self._l, self._u) or self._ext.update_data_mat(Px, None, Ax, None):
+                raise ValueError("OSQP rejected the updated problem data")
             self._ext.solve()
-            return self._ext.solution.x, int(self._ext.info.status_val)
+            return self._sol.x, int(self._info.status_val)  # x: a fresh array each call
         kw = {"Ax": Ax} if Ax is not None else {}
         self._solver.update(q=self._qv, l=self._l, u=self._u, Px=Px, **kw)
         res = self._solver.solve(raise_error=False)

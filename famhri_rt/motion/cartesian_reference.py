@@ -34,8 +34,10 @@ acceleration step that the joint-space jerk filter downstream absorbs.
 
 Per tick, without a residual (the common case) the state is ``p = p0 + s u``,
 ``v = s' u``, ``a = s'' u`` and, for a segment that turns (``theta > 0``),
-``R = exp(psi [k]x) R0``, ``w = psi' k``, ``alpha = psi'' k``; a pure
-translation keeps ``R = R0`` (the same array: states are never modified in
+``R = exp(psi [k]x) R0 = R0 + sin(psi) [k]x R0 + (1 - cos(psi)) [k]x^2 R0``
+(Rodrigues, with both products by ``R0`` taken once per segment),
+``w = psi' k``, ``alpha = psi'' k``; a pure translation keeps ``R = R0`` and
+zero ``w``, ``alpha`` (shared read-only arrays: states are never modified in
 place). These are built from Python floats; only a residual blend takes the
 general formulas.
 """
@@ -54,6 +56,8 @@ from famhri_rt.motion.state import CartesianState
 
 _EPS = 1e-9
 _FINISHED = ruckig.Result.Finished
+_ZERO3 = np.zeros(3)
+_ZERO3.flags.writeable = False  # shared by the states of pure translations
 
 
 def _peak(v0: float, a0: float, j: float) -> float:
@@ -115,6 +119,7 @@ class CartesianReference:
         self._m, rho_v, rho_a = self._residual_axis(w_perp, al_perp)
         self._K, self._M = skew(self._k), skew(self._m)
         self._K2, self._M2 = self._K @ self._K, self._M @ self._M
+        self._KR0, self._K2R0 = self._K @ self._R0, self._K2 @ self._R0  # for exp(psi K) R0 (module doc)
         peaks_res = (_peak(r_v, r_a, lim.j_max), _peak(rho_v, rho_a, lim.jerk_rot_max))
         peaks_path = (_peak(s_v, s_a, lim.j_max), _peak(psi_v, psi_a, lim.jerk_rot_max))
         self._res_active = bool(max(peaks_res) > _EPS)
@@ -172,11 +177,11 @@ class CartesianReference:
         a = np.array((sa * ux, sa * uy, sa * uz))
         if self._turns:
             kx, ky, kz = self._k3
-            R = exp_unit(self._K, self._K2, psi) @ self._R0
+            R = self._R0 + math.sin(psi) * self._KR0 + (1.0 - math.cos(psi)) * self._K2R0
             w = np.array((psiv * kx, psiv * ky, psiv * kz))
             alpha = np.array((psia * kx, psia * ky, psia * kz))
         else:
-            R, w, alpha = self._R0, np.zeros(3), np.zeros(3)
+            R, w, alpha = self._R0, _ZERO3, _ZERO3
         self._state = CartesianState(p, R, v, w, a, alpha)
         return self._state
 

@@ -25,11 +25,17 @@ circle test), hence the pass-through.
 The pass-through test is one comparison ``|x| <= b`` on a ``(3, n)`` array of
 the acceleration, the jerk and the stopping velocity against limits computed
 once (a NaN or an infinite ``dq_qp`` fails it, so it also stands for the
-finiteness check).
+finiteness check). It is tried first with the third row replaced by ``|dq_qp| <= v_safe
+= dq_max - a_max^2 / (2 j)`` (less 1e-9 rad/s for rounding): with
+``|a| <= a_max`` the stopping velocity is at most ``|dq_qp| + a_max^2 / (2 j)``,
+so passing that test implies passing the exact one, and the stopping velocity
+is only computed when the arm moves within ``a_max^2 / (2 j)`` (0.02-0.06
+rad/s) of its velocity bound.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,9 +71,11 @@ class JointFilter:
         self._vmax, self._amax, self._jmax = self.limits.dq_max, self.limits.ddq_max, self.limits.dddq_max
         self._jdt, self._two_j, self._half_dt = self._jmax * dt, 2.0 * self._jmax, 0.5 * dt
         self._n = n
-        self._x = np.zeros((3, n))  # rows: a, a - ddq, dq + a |a| / (2 j)
+        self._x = np.zeros((3, n))  # rows: a, a - ddq, dq + a |a| / (2 j) (or dq_qp for the first test)
         self._abs = np.zeros((3, n))
+        self._within = np.zeros((3, n), dtype=bool)
         self._bound = np.stack([self._amax, self._jdt, self._vmax])
+        self._bound_safe = np.stack([self._amax, self._jdt, self._vmax - self._amax**2 / self._two_j - 1e-9])
         self.reset(q0)
 
     def reset(self, q: np.ndarray, dq: np.ndarray | None = None, ddq: np.ndarray | None = None) -> None:
@@ -88,18 +96,27 @@ class JointFilter:
         a = np.subtract(dq_target, s.dq, out=x[0])
         a /= self.dt
         np.subtract(a, s.ddq, out=x[1])
-        np.abs(x, out=y)
-        np.multiply(a, y[0], out=x[2])
-        x[2] /= self._two_j
-        x[2] += dq_target
-        np.abs(x[2], out=y[2])
-        if np.count_nonzero(y <= self._bound) == y.size:
+        x[2] = dq_target
+        within = self._within
+        np.less_equal(np.abs(x, out=y), self._bound_safe, out=within)
+        passes = np.count_nonzero(within) == within.size
+        if not passes:  # the exact test: the stopping velocity dq_qp + a |a| / (2 j) in row 2
+            np.multiply(a, y[0], out=x[2])
+            x[2] /= self._two_j
+            x[2] += dq_target
+            np.abs(x[2], out=y[2])
+            np.less_equal(y, self._bound, out=within)
+            passes = np.count_nonzero(within) == within.size
+        if passes:
             self.active, self.result = False, ruckig.Result.Working
             self.state = JointCommandState(s.q + (s.dq + dq_target) * self._half_dt, np.array(dq_target, dtype=float),
                                            a.copy())
             return self.state
         self.active = True
-        target = np.clip(np.nan_to_num(dq_target), -vmax, vmax)
+        if math.isfinite(sum(dq_target.tolist())):
+            target = np.minimum(np.maximum(dq_target, -vmax), vmax)  # clip to +-vmax
+        else:
+            target = np.clip(np.nan_to_num(dq_target), -vmax, vmax)
         ip = self._ip
         ip.current_position, ip.current_velocity, ip.current_acceleration = s.q.tolist(), s.dq.tolist(), s.ddq.tolist()
         ip.target_velocity = target.tolist()

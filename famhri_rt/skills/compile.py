@@ -6,9 +6,11 @@
 - put: carry at clearance above the place point, lower the object until its
   bottom is ``place_gap`` above the support;
 - open_gripper: open; after a put, release and retreat to clearance;
-- pour: carry the cup (held near its rim) above the target, high enough for
-  the tilted hand, tilt about the TCP's horizontal x axis, hold, tilt back, and
-  end above the target at clearance;
+- pour: carry the cup (held near its rim) to where its stream lands on the
+  target, low enough for a short fall and high enough for the tilted hand,
+  tilt about the horizontal radial axis (from the base towards the target),
+  slowly once the liquid nears the rim, hold, tilt back, and end above the
+  target at clearance;
 - swap(a, b): a to a free spot, b to a's place, a to b's place;
 - move_to: hover above the target at clearance; move: a straight line by the
   offset; rotate: turn the gripper about the vertical by the angle.
@@ -31,13 +33,17 @@ from famhri_rt.dsl.state import ObjectPose, PlanState, clearance_tcp_z, grasp_of
 
 from .config import SkillConfig
 from .free_spot import free_spot
-from .hand_yaw import clear_yaw
+from .hand_profile import hand_drop
+from .hand_yaw import clear_yaw, wrist_turn
+from .pour_aim import landing_offset
 from .placement import place_xy
 from .segment import Segment, down_with_yaw, rot_axis, rot_z, yaw_of
 
 LIQUID, TABLE = "liquid", "table"
 #: Height (m) of the hand's underside above the TCP (the fingers' base).
 HAND_BOTTOM_ABOVE_TCP = 0.058
+#: A turn about the vertical (rad) above which travel splits it in two.
+SPLIT_TURN = 0.75 * np.pi
 
 
 class SkillError(RuntimeError):
@@ -62,10 +68,15 @@ class _Builder:
     def wait(self, name: str, duration: float, **kw: object) -> None:
         self.out.append(Segment("wait", name, self.step, duration=duration, **kw))  # type: ignore[arg-type]
 
-    def travel(self, xy: tuple[float, float], z: float, rot: np.ndarray, holding: str | None, ok: frozenset[str], name: str) -> None:
-        """Rise to ``z`` if below it, then go to ``(xy, z)`` turning to ``rot`` on the way."""
+    def travel(self, xy: tuple[float, float], z: float, rot: np.ndarray, holding: str | None, ok: frozenset[str], name: str,
+               turn: float = 0.0) -> None:
+        """Rise to ``z`` if below it, then go to ``(xy, z)`` turning to ``rot`` on the way. A turn about the
+        vertical of more than ``SPLIT_TURN`` (``turn``, rad, unwrapped) is made half on the spot at ``z``
+        first, so that each segment's shortest rotation turns the way intended."""
         if self.pos[2] < z - 1e-3:
             self.move("rise", np.array([self.pos[0], self.pos[1], z]), holding=holding, contact_ok=ok, transit=True)
+        if abs(turn) > SPLIT_TURN:
+            self.move("turn", self.pos, rot_z(turn / 2.0) @ self.rot, holding=holding, contact_ok=ok, transit=True)
         self.move(name, np.array([xy[0], xy[1], z]), rot, holding=holding, contact_ok=ok, transit=True)
 
 
@@ -109,8 +120,10 @@ def compile_step(plan: Plan, index: int, state: PlanState, scene: Scene, tcp_pos
         yaw = _grasp_yaw(scene, oid, yaw_of(b.rot))
         if symmetric:  # any yaw grips it: turn the hand's long side away from the neighbours
             yaw = clear_yaw(state, scene, (c[0], c[1]), yaw, c[2] + HAND_BOTTOM_ABOVE_TCP, frozenset({oid}))
-        rot = down_with_yaw(yaw)
-        b.travel((c[0], c[1]), clearance_tcp_z(state, scene, geo, None), rot, None, frozenset({LIQUID}), "approach")
+        now = yaw_of(b.rot)
+        turn = wrist_turn(yaw, (c[0], c[1]), now, (b.pos[0], b.pos[1]))
+        b.travel((c[0], c[1]), clearance_tcp_z(state, scene, geo, None), down_with_yaw(now + turn), None, frozenset({LIQUID}),
+                 "approach", turn)
         b.move("descend", c, speed=cfg.descend_speed, approach=frozenset({oid}), contact_ok=frozenset({oid, LIQUID}), transit=True)
     elif isinstance(step, CloseGripper):
         if state.picked is not None and held is None:
@@ -162,34 +175,47 @@ def _put(b: _Builder, plan: Plan, index: int, state: PlanState, scene: Scene, ta
         base, support = scene.table_height, frozenset({TABLE})
     z = base + hang(scene, held, geo) + cfg.place_gap
     o = scene.object(held)
-    rot = b.rot
+    now = yaw = yaw_of(b.rot)
     if o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3:  # the held object turns with the hand
-        rot = down_with_yaw(clear_yaw(state, scene, xy, yaw_of(b.rot), z + HAND_BOTTOM_ABOVE_TCP, support | {held}))
-    b.travel(xy, clearance_tcp_z(state, scene, geo, held), rot, held, frozenset({held, LIQUID}), "carry")
+        yaw = clear_yaw(state, scene, xy, yaw, z + HAND_BOTTOM_ABOVE_TCP, support | {held})
+    turn = wrist_turn(yaw, xy, now, (b.pos[0], b.pos[1]))
+    b.travel(xy, clearance_tcp_z(state, scene, geo, held), down_with_yaw(now + turn), held, frozenset({held, LIQUID}), "carry", turn)
     b.move("place", np.array([xy[0], xy[1], z]), speed=cfg.descend_speed, holding=held, approach=support, contact_ok=support | {held, LIQUID})
 
 
 def _pour(b: _Builder, state: PlanState, scene: Scene, target: Resolved, cfg: SkillConfig) -> None:
-    """Carry the cup above the target, high enough that the tilted hand stays ``pour_lift`` above the target's top;
-    tilt ``pour_tilt`` about the TCP's horizontal x axis, across the fingers, so the cup turns with the hand
-    (held near its rim, its mouth stays over the target while the hand swings down by about
-    ``-cos(tilt) * hand_reach``), hold, tilt back, hover at clearance."""
+    """Pour the held cup onto the target.
+
+    The tilt is ``pour_tilt`` about the horizontal radial axis r = (x, y, 0) / |(x, y)| of the target
+    (right-handed: the hand swings sideways and the wrist turns about an axis along the arm's reach, which
+    keeps the Panda's wrist joints mid-range at every azimuth). The TCP is placed so that the stream lands on
+    the target (:func:`~famhri_rt.skills.pour_aim.landing_offset`) at a height where the upright cup clears the
+    target (``max(pour_lift, hang + margin)`` above its top) and the tilted hand and wrist clear the table by
+    ``pour_table_clearance`` (:func:`~famhri_rt.skills.hand_profile.hand_drop`). Carry there at clearance,
+    lower, tilt quickly to ``pour_start`` (before the liquid reaches the rim), then at ``pour_turn_speed`` to
+    the full tilt so it flows out gently, hold ``pour_hold``, tilt back, hover above the target at clearance.
+    """
     held = state.holding
     assert held is not None and target.object_id is not None
     geo = cfg.geometry
     t = np.asarray(state.objects[target.object_id].center)
     radial = np.array([t[0], t[1], 0.0]) / max(float(np.hypot(t[0], t[1])), 1e-9)
-    spot = t[:2] - cfg.pour_offset * radial[:2]
+    now = yaw_of(b.rot)
+    turn = wrist_turn(now, (t[0], t[1]), now, (b.pos[0], b.pos[1]))
+    upright = down_with_yaw(now + turn)
+    tilted = rot_axis(radial, cfg.pour_tilt) @ upright
+    cup = scene.object(held)
+    radius = min(cup.size[0], cup.size[1]) / 2.0 if cup is not None else 0.0
+    spot = t[:2] - landing_offset(tilted, geo.grasp_below_top, radius, cfg.pour_throw)
     z_clear = clearance_tcp_z(state, scene, geo, held)
-    hand_drop = max(0.0, -np.cos(cfg.pour_tilt)) * cfg.hand_reach
-    z_pour = max(top_of(state, scene, target.object_id) + cfg.pour_lift + hand_drop, z_clear)
+    z_pour = max(top_of(state, scene, target.object_id) + max(cfg.pour_lift, hang(scene, held, geo) + geo.margin),
+                 scene.table_height + hand_drop(tilted) + cfg.pour_table_clearance)
     ok = frozenset({held, LIQUID})
-    b.travel((spot[0], spot[1]), z_clear, b.rot, held, ok, "carry")
+    b.travel((spot[0], spot[1]), z_clear, upright, held, ok, "carry", turn)
     if abs(z_pour - b.pos[2]) > 1e-4:
         b.move("pour-height", np.array([spot[0], spot[1], z_pour]), holding=held, contact_ok=ok, transit=True)
-    upright = b.rot
-    across = upright[:, 0]  # the TCP's x axis: horizontal, across the fingers' closing direction
-    b.move("tilt", b.pos, rot_axis(across, cfg.pour_tilt) @ upright, holding=held, contact_ok=ok)
+    b.move("tilt", b.pos, rot_axis(radial, min(cfg.pour_start, cfg.pour_tilt)) @ upright, holding=held, contact_ok=ok)
+    b.move("pour-tilt", b.pos, tilted, turn_speed=cfg.pour_turn_speed, holding=held, contact_ok=ok)
     b.wait("pour", cfg.pour_hold, holding=held, contact_ok=ok)
     b.move("tilt-back", b.pos, upright, holding=held, contact_ok=ok)
     b.move("hover", np.array([t[0], t[1], z_clear]), holding=held, contact_ok=ok, transit=True)

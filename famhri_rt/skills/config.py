@@ -16,9 +16,13 @@ class SkillConfig:
     Heights follow :class:`famhri_rt.dsl.state.Geometry` (margin above the
     tallest object, fingertips below the TCP, cups grasped ``grasp_below_top``
     below the rim, other objects at their centre); an object is released
-    ``place_gap`` above its support. Pouring: TCP ``pour_offset`` before the
-    target's centre (towards the base), tilt ``pour_tilt``, the hand reaching
-    ``hand_reach`` from the TCP, kept ``pour_lift`` above the target's top.
+    ``place_gap`` above its support. Pouring (see ``compile._pour``): tilt
+    ``pour_tilt`` (rad), quickly to ``pour_start`` and then at
+    ``pour_turn_speed`` (rad/s); the TCP at least ``pour_lift`` above the
+    target's top and the tilted hand ``pour_table_clearance`` above the table;
+    the stream aimed with a throw of ``pour_throw`` beyond the rim (measured
+    in the simulation at the default tilt: the spheres land 5-6 cm beyond the
+    lip); held ``pour_hold`` s.
     """
 
     margin: float = 0.05
@@ -27,10 +31,12 @@ class SkillConfig:
     place_gap: float = 0.004
     open_width: float = 0.08
     grasp_force: float = 60.0
-    pour_tilt: float = float(np.deg2rad(135.0))
-    pour_offset: float = 0.0
+    pour_tilt: float = float(np.deg2rad(105.0))
+    pour_start: float = float(np.deg2rad(60.0))
+    pour_turn_speed: float = 0.25
+    pour_throw: float = 0.05
     pour_lift: float = 0.09
-    hand_reach: float = 0.22
+    pour_table_clearance: float = 0.02
     pour_hold: float = 1.5
     grasp_below_top: float = 0.02
     slot_radius: float = 0.045

@@ -13,6 +13,19 @@ maximise the clearance
 between the hand's long axis and every other object ``i`` (centre ``o_i``,
 footprint radius ``r_i``) that reaches the hand's height; a small penalty on
 the turn keeps the current yaw when nothing is close.
+
+A two-finger grasp looks the same turned by 180 degrees, so a yaw is only
+chosen modulo pi, and the representative decides how joint 7 winds up. For a
+down-pointing hand at azimuth ``a = atan2(y, x)`` with yaw ``psi``, joint 7
+sits about ``q7_ready - o`` with the wrist offset ``o = psi - a`` (0 in the
+ready pose: the hand faces the base the way it does there). A move from
+``(psi_0, a_0)`` that turns the hand by ``delta`` (the actual, unwrapped turn)
+ends at ``o_1 = o_0 + delta - (a_1 - a_0)``. :func:`wrist_turn` picks, among
+the turns to the representatives ``psi + k pi``, the shortest whose ``o_1`` stays
+within ``pi/2 + WRIST_SLACK`` (joint 7 within about 110 degrees of its ready
+angle, clear of the ends of its +-166 degree range); one always does. The
+turn can exceed 180 degrees (the hand unwinds the long way round); the caller
+then splits it so each segment's shortest rotation is the intended one.
 """
 
 from __future__ import annotations
@@ -25,12 +38,29 @@ from famhri_rt.dsl.state import PlanState
 #: Half the hand's length across the fingers (m), and the turn penalty (m of clearance per rad).
 HAND_HALF_SPAN = 0.105
 TURN_PENALTY = 0.01
+#: How far (rad) past +-90 degrees from the azimuth a yaw may stay before it is flipped by pi.
+WRIST_SLACK = float(np.deg2rad(20.0))
 
 
 def _segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
     d = b - a
     t = float(np.clip((p - a) @ d / (d @ d), 0.0, 1.0))
     return float(np.hypot(*(p - a - t * d)))
+
+
+def _wrap(x: float) -> float:
+    return float((x + np.pi) % (2 * np.pi) - np.pi)
+
+
+def wrist_turn(yaw: float, xy: tuple[float, float], current: float, xy_now: tuple[float, float]) -> float:
+    """The turn (rad, unwrapped, may exceed pi) from yaw ``current`` at ``xy_now`` to a yaw ``yaw + k pi`` at
+    ``xy`` that keeps the wrist offset within ``pi/2 + WRIST_SLACK``: the shortest such turn."""
+    a0, a1 = float(np.arctan2(xy_now[1], xy_now[0])), float(np.arctan2(xy[1], xy[0]))
+    o0 = _wrap(current - a0)
+    d0 = _wrap(yaw - current)
+    turns = [d0 + k * np.pi for k in range(-3, 4)]
+    ok = [d for d in turns if abs(o0 + d - (a1 - a0)) <= np.pi / 2 + WRIST_SLACK]  # never empty: the window is wider than pi
+    return float(min(ok, key=abs))
 
 
 def clear_yaw(state: PlanState, scene: Scene, xy: tuple[float, float], current: float, hand_bottom_z: float,

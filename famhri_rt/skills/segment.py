@@ -48,7 +48,8 @@ class Segment:
     """One thing the loop does.
 
     ``move``: go in a straight line to ``position``/``rotation`` at most
-    ``speed`` (m/s; ``None`` = the plan's default). ``gripper``: drive the
+    ``speed`` (m/s) and turning at most ``turn_speed`` (rad/s; ``None`` = the
+    plan's default). ``gripper``: drive the
     fingers to ``width`` (m) with ``force`` (N), done when they stop.
     ``wait``: hold still ``duration`` (s).
 
@@ -65,6 +66,7 @@ class Segment:
     position: np.ndarray | None = None
     rotation: np.ndarray | None = None
     speed: float | None = None
+    turn_speed: float | None = None
     width: float | None = None
     force: float | None = None
     duration: float = 0.0

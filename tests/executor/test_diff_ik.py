@@ -109,3 +109,41 @@ def test_failed_solve_returns_a_status(kin: PandaKinematics) -> None:
     np.testing.assert_array_equal(res.dq, np.zeros(7))
     ok = ik.step(READY_Q, np.zeros(7), CartesianState.at_rest(M.translation, M.rotation), READY_Q)
     assert ok.ok  # the QP recovers on the next tick
+
+
+def test_rejected_problem_data_fail_the_step(kin: PandaKinematics) -> None:
+    """OSQP keeps the old problem when it rejects an update (here an empty box, l > u): that
+    tick must fail, never return the previous solution."""
+    ik = DiffIK(kin)
+    state = CartesianState.at_rest(kin.tcp_pose(READY_Q).translation, kin.tcp_pose(READY_Q).rotation)
+    assert ik.step(READY_Q, np.zeros(7), state, READY_Q).ok
+    into = ik._bounds.into
+
+    def inverted(q, dq_prev, lower, upper):
+        relaxed = into(q, dq_prev, lower, upper)
+        lower[0], upper[0] = 1.0, -1.0
+        return relaxed
+
+    ik._bounds.into = inverted
+    res = ik.step(READY_Q, np.zeros(7), state, READY_Q)
+    assert not res.ok and res.status is DiffIKStatus.FAILED
+
+
+def test_self_motion_toward_a_far_posture_is_capped_and_keeps_the_tcp_still(kin: PandaKinematics) -> None:
+    cfg = DiffIKConfig()
+    ik, filt = DiffIK(kin, cfg), JointFilter(READY_Q, DT)
+    M = kin.tcp_pose(READY_Q)
+    ref = CartesianReference(CartesianState.at_rest(M.translation, M.rotation), DT)
+    q_nom = READY_Q + np.array([1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0])  # far along joints 1 and 3
+    q, dq, speeds = READY_Q.copy(), np.zeros(7), []
+    for _ in range(1500):
+        res = ik.step(q, dq, ref.state, q_nom)
+        assert res.ok
+        J = kin.tcp_jacobian(q)
+        n = np.linalg.svd(J)[2][-1]  # unit null-space direction
+        speeds.append(abs(float(n @ res.dq)))
+        cmd = filt.step(res.dq)
+        q, dq = cmd.q, cmd.dq
+    assert max(speeds) <= cfg.posture_speed_max + 0.02
+    assert max(speeds) > 0.5 * cfg.posture_speed_max  # it does move toward q_nom
+    assert np.linalg.norm(kin.tcp_pose(q).translation - M.translation) < 1e-3

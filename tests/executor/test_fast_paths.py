@@ -1,14 +1,15 @@
 """The per-tick fast paths give what the plain computations give: exact lower
 bounds below FCL's distances, the same witnesses along a moving arm (and a refreshed scene), damper
-rows equal to the point-Jacobian rows, the strided joint-placement view, the
-cached forward kinematics, and the vectorised bounds and monitors."""
+rows equal to the point-Jacobian rows, the strided joint-placement view and the one-product
+capsule poses, reused obstacles of an unchanged scene, the cached forward kinematics, and the
+vectorised bounds, filter and monitors."""
 
 from __future__ import annotations
 
 import fcl
 import numpy as np
 import pytest
-from famhri_rt.dsl.scene import SceneObject
+from famhri_rt.dsl.scene import Scene, SceneObject, Workspace
 from famhri_rt.safety.limits import PANDA
 from famhri_rt.safety.monitors import JointMonitor
 
@@ -16,6 +17,7 @@ from famhri_rt.collision import (
     DistanceField,
     object_obstacle,
     panda_proxies,
+    scene_obstacles,
     table_obstacle,
 )
 from famhri_rt.collision.distances import _capsule_object, _fcl_pair
@@ -23,6 +25,7 @@ from famhri_rt.collision.segments import point_segment_distance_sq, segment_dist
 from famhri_rt.ik import DamperRows, DiffIKConfig
 from famhri_rt.ik.bounds import JointVelocityBounds
 from famhri_rt.kinematics import PandaKinematics
+from famhri_rt.motion import JointFilter, ScaledJointLimits
 from famhri_rt.robot import READY_Q
 
 
@@ -202,3 +205,67 @@ def test_monitor_fast_path_agrees_with_the_joint_checks(rng: np.random.Generator
         if a is not None:
             fast.seed(dq)
             slow.seed(dq)
+
+
+def test_capsule_poses_and_fcl_frames_follow_the_placements(rng: np.random.Generator) -> None:
+    """The one-product poses equal each capsule's own joint placement applied to its rows, at any opening."""
+    kin = PandaKinematics()
+    poser = DistanceField(kin, panda_proxies()).poser
+    for width in (0.08, 0.031, 0.0, 0.08):
+        kin.update(np.clip(READY_Q + rng.normal(0.0, 0.5, 7), kin.q_min, kin.q_max))
+        poser.pose_into(width)
+        for i, name in enumerate(poser.names):
+            M = kin.data.oMi[int(poser.joint[i])]
+            jMf = kin.model.frames[poser.frame_ids[i]].placement
+            cap = panda_proxies()[i].capsule
+            shift = 0.5 * width * panda_proxies()[i].finger_sign * np.array([0.0, 1.0, 0.0])
+            np.testing.assert_allclose(poser.a[i], (M * jMf).act(cap.a + shift), atol=1e-12)
+            np.testing.assert_allclose(poser.b[i], (M * jMf).act(cap.b + shift), atol=1e-12)
+            np.testing.assert_allclose(poser.fcl_rotation(i), M.rotation @ poser.local_rotation[i], atol=1e-12)
+
+
+def _scene_of(objs: list[SceneObject], height: float = 0.0) -> Scene:
+    return Scene(table_height=height, workspace=Workspace(min=(0.0, -0.6, 0.0), max=(0.9, 0.6, 0.8)), objects=objs)
+
+
+def test_scene_obstacles_reuse_what_did_not_move(rng: np.random.Generator) -> None:
+    objs = _objects(rng)
+    first = scene_obstacles(_scene_of(objs))
+    assert scene_obstacles(_scene_of(objs), previous=first) is first  # nothing changed: the same list
+    moved = [objs[0].model_copy(update={"position": (0.5, 0.1, 0.2)})] + objs[1:]
+    second = scene_obstacles(_scene_of(moved), previous=first)
+    assert second is not first and second[0] is first[0]  # the table kept
+    assert second[1] is not first[1] and all(a is b for a, b in zip(second[2:], first[2:]))
+    fresh = scene_obstacles(_scene_of(moved))
+    for a, b in zip(second, fresh):  # what is reused is what would have been built
+        assert (a.id, a.geometry, a.yaw, a.radius) == (b.id, b.geometry, b.yaw, b.radius)
+        np.testing.assert_array_equal(a.centre, b.centre)
+        np.testing.assert_array_equal(a.obj.getTranslation(), b.obj.getTranslation())
+        np.testing.assert_array_equal(a.obj.getRotation(), b.obj.getRotation())
+    lower = scene_obstacles(_scene_of(moved, height=-0.01), previous=second)
+    assert lower[0] is not second[0] and lower[0].centre[2] == pytest.approx(-0.02)
+    assert len(scene_obstacles(_scene_of(moved[1:]), previous=second)) == len(moved)  # one object fewer
+
+
+def test_filter_pass_through_test_equals_the_exact_test(rng: np.random.Generator) -> None:
+    """The cheaper first test (|dq| <= v_safe) never passes a command the stopping-velocity test rejects,
+    and the filter passes exactly the commands the exact test accepts."""
+    lim = ScaledJointLimits()
+    f = JointFilter(READY_Q, DT := 0.001, lim)
+    vmax, amax, jmax = lim.dq_max, lim.ddq_max, lim.dddq_max
+    passed = rejected = 0
+    for _ in range(3000):
+        dq = rng.uniform(-1.0, 1.0, 7) * vmax
+        ddq = rng.uniform(-1.0, 1.0, 7) * amax
+        f.reset(READY_Q, dq, ddq)
+        target = dq + DT * (ddq + rng.normal(0.0, 1.0, 7) * jmax * DT * 0.6)
+        a = (target - dq) / DT
+        exact = (np.all(np.abs(a) <= amax) and np.all(np.abs(a - ddq) <= jmax * DT)
+                 and np.all(np.abs(target + a * np.abs(a) / (2.0 * jmax)) <= vmax))
+        out = f.step(target)
+        assert (not f.active) == exact
+        if exact:
+            np.testing.assert_array_equal(out.dq, target)
+        passed += exact
+        rejected += not exact
+    assert passed > 100 and rejected > 100

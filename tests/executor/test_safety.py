@@ -63,6 +63,8 @@ def test_cartesian_checks() -> None:
     lo, hi = np.array([0.1, -0.5, 0.0]), np.array([0.8, 0.5, 0.8])
     assert check_workspace(0, np.array([0.3, 0.0, 0.4]), lo, hi) is None
     assert check_workspace(0, np.array([0.3, 0.0, -0.01]), lo, hi).values["axis"] == 2.0
+    assert check_workspace(0, np.array([0.9, 0.0, 0.4]), (0.1, -0.5, 0.0), (0.8, 0.5, 0.8)).values["axis"] == 0.0
+    assert check_workspace(0, np.array([np.nan, 0.0, 0.4]), lo, hi) is None  # non-finite: FLT512 is the joint monitor's
     assert check_min_distance(5, 0.004, 0.005).code == F.FLT507_MIN_DISTANCE
     assert check_min_distance(5, 0.006, 0.005) is None
 

@@ -15,7 +15,12 @@ from famhri_rt.effects import intended_effects
 from famhri_rt.skills.advance import advance
 from famhri_rt.skills.compile import compile_step
 from famhri_rt.skills.config import SkillConfig
-from famhri_rt.skills.segment import R_DOWN, yaw_of
+from famhri_rt.skills.hand_profile import hand_drop
+from famhri_rt.skills.pour_aim import landing_offset
+from famhri_rt.kinematics.so3 import log3
+from famhri_rt.skills.compile import SPLIT_TURN
+from famhri_rt.skills.hand_yaw import WRIST_SLACK
+from famhri_rt.skills.segment import R_DOWN, rot_z, yaw_of
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENE = load_scene(ROOT / "examples" / "scene.json")
@@ -81,17 +86,27 @@ def test_two_objects_on_one_plate_are_placed_side_by_side() -> None:
     assert plate.footprint_contains(p1[0], p1[1], margin=fruit.size[0] / 2) and plate.footprint_contains(p2[0], p2[1], margin=fruit.size[0] / 2)
 
 
-def test_pour_tilts_above_the_target_and_tilts_back() -> None:
+def test_pour_tilts_about_the_radial_axis_and_aims_the_stream_at_the_target() -> None:
     steps = [{"action": "open_gripper"}, {"action": "pick", "target": "cup_1"}, {"action": "close_gripper"}, {"action": "pour", "target": "plate_1"}]
     segs = _compile(steps)[3]
     names = [s.name for s in segs]
-    assert names[-4:] == ["tilt", "pour", "tilt-back", "hover"]
-    tilt, back = segs[names.index("tilt")], segs[names.index("tilt-back")]
-    angle = np.degrees(np.arccos((np.trace(tilt.rotation @ back.rotation.T) - 1) / 2))
+    assert names[-5:] == ["tilt", "pour-tilt", "pour", "tilt-back", "hover"]
+    tilt, full, back = (segs[names.index(n)] for n in ("tilt", "pour-tilt", "tilt-back"))
+    rel = full.rotation @ back.rotation.T
+    angle = np.degrees(np.arccos((np.trace(rel) - 1) / 2))
     assert angle == pytest.approx(np.degrees(CFG.pour_tilt), abs=1e-6)
+    axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
+    axis /= np.linalg.norm(axis)
     plate = SCENE.object("plate_1")
-    assert plate.footprint_contains(tilt.position[0], tilt.position[1])
-    assert tilt.position[2] > plate.top_z + CFG.pour_lift
+    radial = np.array([plate.position[0], plate.position[1], 0.0]) / np.hypot(*plate.position[:2])
+    assert axis == pytest.approx(radial, abs=1e-6)
+    assert full.turn_speed == CFG.pour_turn_speed and tilt.turn_speed is None
+    assert np.allclose(tilt.position, full.position) and np.allclose(full.position, back.position)
+    cup = SCENE.object("cup_1")
+    land = full.position[:2] + landing_offset(full.rotation, CFG.grasp_below_top, cup.size[0] / 2, CFG.pour_throw)
+    assert land == pytest.approx(np.asarray(plate.position[:2]), abs=1e-9)
+    assert full.position[2] >= plate.top_z + CFG.pour_lift
+    assert full.position[2] - hand_drop(full.rotation) >= SCENE.table_height + CFG.pour_table_clearance - 1e-9
 
 
 def test_swap_uses_a_free_spot_and_exchanges_the_places() -> None:
@@ -119,3 +134,23 @@ def test_effects_of_a_plan_follow_its_last_puts() -> None:
     plan = analyse(json.dumps({"steps": steps}), SCENE).plan
     got = [e.describe() for e in intended_effects(plan, SCENE)]
     assert got == ["fruit_1 on plate_2", "cup_1 poured onto fruit_1", "cup_1 held and lifted"]
+
+
+@pytest.mark.parametrize("start_yaw", np.deg2rad(np.arange(-180.0, 180.0, 30.0)))
+def test_approach_turns_the_way_that_keeps_the_wrist_in_range(start_yaw: float) -> None:
+    plan = analyse(json.dumps({"steps": [{"action": "pick", "target": "fruit_1"}]}), SCENE).plan
+    assert plan is not None
+    start = np.array([0.55, -0.25, 0.2])
+    rot = rot_z(start_yaw) @ R_DOWN
+    segs = compile_step(plan, 0, initial_state(SCENE), SCENE, start, rot, CFG)
+    fruit = SCENE.object("fruit_1")
+    total, prev = 0.0, rot
+    for s in segs:  # each segment turns the short way (what the reference does): sum the signed turns
+        w = log3(s.rotation @ prev.T)
+        assert np.linalg.norm(w) < np.pi - 0.1  # unambiguous
+        total += float(w[2])
+        prev = s.rotation
+    a0, a1 = np.arctan2(start[1], start[0]), np.arctan2(fruit.position[1], fruit.position[0])
+    o0 = (start_yaw - a0 + np.pi) % (2 * np.pi) - np.pi
+    assert abs(o0 + total - (a1 - a0)) <= np.pi / 2 + WRIST_SLACK + 1e-6
+    assert ("turn" in [s.name for s in segs]) == (abs(total) > SPLIT_TURN)
