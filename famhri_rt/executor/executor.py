@@ -1,6 +1,9 @@
 """Run a verified plan on a robot backend, segment by segment, tick by tick.
 
-For each step the newest perceived scene refreshes the symbolic state, the
+Pixel targets are first bound to the ids or table points they name in the
+scene at the start (:func:`famhri_rt.dsl.bind.bind_pixels`): later views, with
+an object held up in front of the camera, could read them differently. For
+each step the newest perceived scene refreshes the symbolic state, the
 skills compile the step into segments (:mod:`famhri_rt.skills`), and each
 segment runs in the fixed-rate loop until it is done:
 
@@ -29,6 +32,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from famhri_rt.dsl.bind import bind_pixels
 from famhri_rt.dsl.primitives import Plan
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import ObjectPose, PlanState, initial_state
@@ -109,6 +113,7 @@ class Executor:
         """Execute ``plan`` (already verified); returns the outcome, never raises on faults."""
         cfg = self.cfg
         scene = self.perception.latest()
+        plan = bind_pixels(plan, scene)  # pixels name what the camera saw at the start, not a later view
         st = self.robot.read_state()
         self.ctrl = Controller(self.kin, st.q, scene, cfg)
         self.ctrl.gripper_width = st.gripper_width

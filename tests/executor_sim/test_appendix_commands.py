@@ -27,3 +27,11 @@ def test_command_succeeds(command: str, seed: int) -> None:
     assert trial.effects and all(e["held"] for e in trial.effects), trial.effects
     assert trial.metrics["tracking_rms_mm"] < RMS_LIMIT_MM
     assert trial.metrics["missed_deadlines"] == 0
+
+
+@pytest.mark.slow
+def test_put_this_there_keeps_the_table_pixel_it_was_given() -> None:
+    """Seed 29: once the fruit is lifted its image box covers the "there" pixel; the pixel was bound at the start."""
+    trial = run_trial("put_this_there", 29)
+    assert trial.completed and not trial.faults, trial.faults
+    assert trial.effects and all(e["held"] for e in trial.effects), trial.effects
