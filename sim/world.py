@@ -188,9 +188,8 @@ def build_world(scenario: str, seed: int, obstacles: tuple[ObstacleSpec, ...] = 
     for p in cups:
         liquid.add_liquid(spec, p.id, p.position, p.yaw)
     if cups:
-        dry = {p.id for p in cups}
-        liquid.wet_surfaces(spec, ["table"] + [g.name for b in spec.bodies if b.name in {p.id for p in lay.placements} - dry
-                                               for g in b.geoms if g.contype != 0])
+        wet = {p.id for p in lay.placements} - {p.id for p in cups}
+        liquid.wet_surfaces(spec, ["table"] + [g.name for b in spec.bodies if b.name in wet for g in b.geoms if g.contype != 0])
     add_obstacles(spec, obstacles)
     spec.add_exclude(bodyname1=panda_model.FINGER_BODIES[0], bodyname2=panda_model.FINGER_BODIES[1])
     m = spec.compile()

@@ -11,12 +11,26 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from famhri_rt.safety.limits import PANDA
 
 from .recorder import Recorder
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    """Lay out ``fig``, write it to ``path`` (80 dpi) and close it."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+    return path
 
 
 def write_plots(rec: Recorder, out: Path) -> list[Path]:
@@ -43,10 +57,7 @@ def write_plots(rec: Recorder, out: Path) -> list[Path]:
     axes[0, 1].set_title("commanded joint velocity (limits dashed)")
     axes[-1, 0].set_xlabel("time [s]")
     axes[-1, 1].set_xlabel("time [s]")
-    fig.tight_layout()
-    paths.append(out / "joints.png")
-    fig.savefig(paths[-1], dpi=80)
-    plt.close(fig)
+    paths.append(_save(fig, out / "joints.png"))
 
     ref, tcp = np.asarray(rec.ref), np.asarray(rec.tcp)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 5))
@@ -65,10 +76,7 @@ def write_plots(rec: Recorder, out: Path) -> list[Path]:
     a2.set_ylabel("z [m]")
     a2.set_title("TCP height")
     a2.legend()
-    fig.tight_layout()
-    paths.append(out / "tcp_path.png")
-    fig.savefig(paths[-1], dpi=80)
-    plt.close(fig)
+    paths.append(_save(fig, out / "tcp_path.png"))
 
     c = np.asarray(rec.compute) * 1e6
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -80,8 +88,5 @@ def write_plots(rec: Recorder, out: Path) -> list[Path]:
     ax.set_xlabel("controller compute time per tick [us]")
     ax.set_ylabel("ticks")
     ax.legend()
-    fig.tight_layout()
-    paths.append(out / "tick_times.png")
-    fig.savefig(paths[-1], dpi=80)
-    plt.close(fig)
+    paths.append(_save(fig, out / "tick_times.png"))
     return paths

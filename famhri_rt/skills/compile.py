@@ -68,6 +68,13 @@ class _Builder:
     def wait(self, name: str, duration: float, **kw: object) -> None:
         self.out.append(Segment("wait", name, self.step, duration=duration, **kw))  # type: ignore[arg-type]
 
+    def turn_to(self, yaw: float, xy: tuple[float, float]) -> tuple[np.ndarray, float]:
+        """The down-pointing rotation at ``xy`` for a grasp of yaw ``yaw`` (modulo pi), and the turn (rad,
+        unwrapped) from the current yaw that keeps the wrist in range (:func:`~.hand_yaw.wrist_turn`)."""
+        now = yaw_of(self.rot)
+        turn = wrist_turn(yaw, xy, now, (float(self.pos[0]), float(self.pos[1])))
+        return down_with_yaw(now + turn), turn
+
     def travel(self, xy: tuple[float, float], z: float, rot: np.ndarray, holding: str | None, ok: frozenset[str], name: str,
                turn: float = 0.0) -> None:
         """Rise to ``z`` if below it, then go to ``(xy, z)`` turning to ``rot`` on the way. A turn about the
@@ -80,11 +87,18 @@ class _Builder:
         self.move(name, np.array([xy[0], xy[1], z]), rot, holding=holding, contact_ok=ok, transit=True)
 
 
+def _any_yaw(scene: Scene, oid: str) -> bool:
+    """True when every gripper yaw grips ``oid`` alike (a cylinder, a square box, an unknown object)."""
+    o = scene.object(oid)
+    return o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3
+
+
 def _grasp_yaw(scene: Scene, oid: str, current: float) -> float:
     """Gripper yaw (rad) for a grasp: across a box's narrow side (the equivalent yaw nearest ``current``), else ``current``."""
-    o = scene.object(oid)
-    if o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3:
+    if _any_yaw(scene, oid):
         return current
+    o = scene.object(oid)
+    assert o is not None
     base = o.yaw + (np.pi / 2 if o.size[0] < o.size[1] else 0.0)
     return current + float((base - current + np.pi / 2) % np.pi - np.pi / 2)
 
@@ -115,15 +129,11 @@ def compile_step(plan: Plan, index: int, state: PlanState, scene: Scene, tcp_pos
         oid = _resolve(step.target, scene, True).object_id
         assert oid is not None
         c = np.asarray(state.objects[oid].center) + np.array([0.0, 0.0, grasp_offset(scene, oid, geo)])
-        o = scene.object(oid)
-        symmetric = o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3
         yaw = _grasp_yaw(scene, oid, yaw_of(b.rot))
-        if symmetric:  # any yaw grips it: turn the hand's long side away from the neighbours
+        if _any_yaw(scene, oid):  # turn the hand's long side away from the neighbours
             yaw = clear_yaw(state, scene, (c[0], c[1]), yaw, c[2] + HAND_BOTTOM_ABOVE_TCP, frozenset({oid}))
-        now = yaw_of(b.rot)
-        turn = wrist_turn(yaw, (c[0], c[1]), now, (b.pos[0], b.pos[1]))
-        b.travel((c[0], c[1]), clearance_tcp_z(state, scene, geo, None), down_with_yaw(now + turn), None, frozenset({LIQUID}),
-                 "approach", turn)
+        rot, turn = b.turn_to(yaw, (c[0], c[1]))
+        b.travel((c[0], c[1]), clearance_tcp_z(state, scene, geo, None), rot, None, frozenset({LIQUID}), "approach", turn)
         b.move("descend", c, speed=cfg.descend_speed, approach=frozenset({oid}), contact_ok=frozenset({oid, LIQUID}), transit=True)
     elif isinstance(step, CloseGripper):
         if state.picked is not None and held is None:
@@ -174,12 +184,11 @@ def _put(b: _Builder, plan: Plan, index: int, state: PlanState, scene: Scene, ta
     else:
         base, support = scene.table_height, frozenset({TABLE})
     z = base + hang(scene, held, geo) + cfg.place_gap
-    o = scene.object(held)
-    now = yaw = yaw_of(b.rot)
-    if o is None or o.shape == "cylinder" or abs(o.size[0] - o.size[1]) < 1e-3:  # the held object turns with the hand
+    yaw = yaw_of(b.rot)
+    if _any_yaw(scene, held):  # the held object turns with the hand
         yaw = clear_yaw(state, scene, xy, yaw, z + HAND_BOTTOM_ABOVE_TCP, support | {held})
-    turn = wrist_turn(yaw, xy, now, (b.pos[0], b.pos[1]))
-    b.travel(xy, clearance_tcp_z(state, scene, geo, held), down_with_yaw(now + turn), held, frozenset({held, LIQUID}), "carry", turn)
+    rot, turn = b.turn_to(yaw, xy)
+    b.travel(xy, clearance_tcp_z(state, scene, geo, held), rot, held, frozenset({held, LIQUID}), "carry", turn)
     b.move("place", np.array([xy[0], xy[1], z]), speed=cfg.descend_speed, holding=held, approach=support, contact_ok=support | {held, LIQUID})
 
 
@@ -200,9 +209,7 @@ def _pour(b: _Builder, state: PlanState, scene: Scene, target: Resolved, cfg: Sk
     geo = cfg.geometry
     t = np.asarray(state.objects[target.object_id].center)
     radial = np.array([t[0], t[1], 0.0]) / max(float(np.hypot(t[0], t[1])), 1e-9)
-    now = yaw_of(b.rot)
-    turn = wrist_turn(now, (t[0], t[1]), now, (b.pos[0], b.pos[1]))
-    upright = down_with_yaw(now + turn)
+    upright, turn = b.turn_to(yaw_of(b.rot), (t[0], t[1]))
     tilted = rot_axis(radial, cfg.pour_tilt) @ upright
     cup = scene.object(held)
     radius = min(cup.size[0], cup.size[1]) / 2.0 if cup is not None else 0.0
