@@ -1,0 +1,187 @@
+"""The embedded planner: clauses, intents and referred targets compiled into DSL steps.
+
+Input: the command's :class:`~.reading.Reading` (its clauses and their intents)
+and the :class:`~famhri_rt.agents.contracts.PlanRequest` (the analysis, from any
+backend, and what each target is in the robot view). Each analysis entry falls
+in the clause that holds its word; its role there comes from the preposition in
+front of it (destination: "on", "onto", "there"; source: "from"; companion:
+"with", "using"). The plan starts with ``open_gripper`` and tracks what the
+hand holds; per clause intent:
+
+=======  =========================================================================
+pick     pick + close_gripper the clause's object (lifted and held)
+put/eat  for each (object, destination) pair: pick + close (unless held), put, open;
+         objects before a destination go to it ("the mango and the apple on the plate")
+pour     pick + close the source (a "from" target, else the cup), pour onto the destination; stays closed
+swap     swap the two objects
+show     move_to the target
+move     move by the spoken distance along the spoken direction (default up), the clause's object picked first
+turn     rotate by the spoken angle (+ = counter-clockwise; "clockwise", "right" negate), object picked first
+=======  =========================================================================
+
+A clause with no intent passes its targets on to the next clause that acts
+("I want some fruit, I think this is better, I want to eat with the plate").
+Distances are metres in the move frame (up, right, forward); angles degrees.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..contracts import PlanRequest, Referred
+from .clauses import Clause, Token
+from .lexicon import CLOCKWISE, COUNTER_CLOCKWISE, DIRECTIONS
+from .mentions import Mention, _phrase
+from .reading import Reading
+
+Step = dict[str, Any]
+
+_VERB_DIRECTIONS = frozenset({"lift", "raise", "elevate"})
+
+
+@dataclass
+class _Arg:
+    root: int  # analysis entry without same_as
+    role: str
+    kind: str
+    category: str
+
+
+@dataclass
+class _State:
+    steps: list[Step] = field(default_factory=lambda: [{"action": "open_gripper"}])
+    holding: int | None = None
+    pending: list[int] = field(default_factory=list)
+
+
+def _target(request: PlanRequest, root: int) -> Any:
+    ref: Referred = request.referred_of(root)
+    return ref if isinstance(ref, str) else ref.model_dump(mode="json")
+
+
+def _args(request: PlanRequest, tokens: list[Token], clause: Clause) -> list[_Arg]:
+    a = request.analysis
+    out = []
+    for i, t in enumerate(a.targets):
+        if not clause.holds(t.index) or t.index >= len(tokens):
+            continue
+        _, _, _, _, _, prep = _phrase(tokens, t.index, clause.first)
+        role = "dest" if t.kind == "position" else Mention("noun", t.index, t.index, 0, prep=prep).role
+        root = a.root(i)
+        if not any(x.root == root and x.role == role for x in out):
+            out.append(_Arg(root, role, t.kind, a.targets[root].category))
+    return out
+
+
+def _grasp(s: _State, request: PlanRequest, root: int) -> None:
+    if s.holding == root:
+        return
+    if s.holding is not None:  # the hand is full: set the held object back down where it is
+        s.steps.append({"action": "open_gripper"})
+    s.steps += [{"action": "pick", "target": _target(request, root)}, {"action": "close_gripper"}]
+    s.holding = root
+
+
+def _release_at(s: _State, request: PlanRequest, root: int, dest: int) -> None:
+    _grasp(s, request, root)
+    s.steps += [{"action": "put", "target": _target(request, dest)}, {"action": "open_gripper"}]
+    s.holding = None
+
+
+def _pairs(args: list[_Arg], carried: list[int]) -> list[tuple[int, int]]:
+    """(object, destination) pairs: each destination takes the objects named since the last one."""
+    pairs, waiting = [], list(carried)
+    for x in args:
+        if x.role in ("dest", "with"):
+            pairs += [(o, x.root) for o in waiting]
+            waiting = []
+        elif x.kind == "object":
+            waiting.append(x.root)
+    if waiting and pairs:  # "put on the plate the mango": trailing objects go to the last destination
+        pairs += [(o, pairs[-1][1]) for o in waiting]
+    return pairs
+
+
+def _offset(tokens: list[Token], clause: Clause) -> dict[str, float] | None:
+    """The clause's distance along the sum of its direction words (a lifting verb alone means up)."""
+    length = next((q.value for q in clause.quantities if q.kind == "length"), None)
+    if length is None:
+        return None
+    words = [tokens[i].text for i in range(clause.first, clause.last + 1)]
+    dirs = [DIRECTIONS[w] for w in words if w in DIRECTIONS and w not in _VERB_DIRECTIONS]
+    dirs = dirs or [DIRECTIONS[w] for w in words if w in _VERB_DIRECTIONS] or [(1.0, 0.0, 0.0)]
+    axis = [sum(d[k] for d in dirs) for k in range(3)]
+    norm = sum(a * a for a in axis) ** 0.5 or 1.0
+    up, right, forward = (round(length * a / norm, 4) + 0.0 for a in axis)
+    return {"up": up, "right": right, "forward": forward}
+
+
+def _degrees(tokens: list[Token], clause: Clause) -> float:
+    angle = next((q.value for q in clause.quantities if q.kind == "angle"), None)
+    words = {tokens[i].text for i in range(clause.first, clause.last + 1)}
+    if angle is None:
+        angle = 180.0 if "around" in words else 90.0
+    if words & CLOCKWISE or ("right" in words and not words & COUNTER_CLOCKWISE):
+        angle = -angle
+    return float(max(-180.0, min(180.0, angle)))
+
+
+def compile_plan(request: PlanRequest, reading: Reading) -> list[Step]:
+    """The steps of the plan (canonical JSON dicts) for ``request`` (see the module docstring)."""
+    s = _State()
+    tokens = reading.tokens
+    for clause in reading.clauses:
+        args = _args(request, tokens, clause)
+        intent = clause.intent
+        objects = [x.root for x in args if x.kind == "object" and x.role in ("patient", "source")]
+        if intent is None:
+            s.pending += [x.root for x in args if x.kind == "object"]
+            continue
+        carried, s.pending = s.pending, []
+        if intent in ("put", "eat"):
+            pairs = _pairs(args, carried or ([s.holding] if s.holding is not None and not objects else []))
+            if not pairs:
+                if intent == "eat" and (objects or carried):
+                    _grasp(s, request, (carried + objects)[0])
+                else:
+                    s.pending = carried + objects
+                continue
+            for obj, dest in pairs:
+                if obj != dest:
+                    _release_at(s, request, obj, dest)
+        elif intent == "pick":
+            pick = (carried + objects + [x.root for x in args if x.kind == "object"])[:1]
+            if pick:
+                _grasp(s, request, pick[0])
+        elif intent == "pour":
+            source = next((x.root for x in args if x.role == "source"), None)
+            if source is None:
+                cups = [x.root for x in args if x.role == "patient" and x.category == "cup"]
+                source = cups[0] if cups else (s.holding if s.holding is not None else (objects[:1] or [None])[0])
+            dest = next((x.root for x in args if x.role in ("dest", "with") and x.root != source), None)
+            if dest is None:
+                dest = next((o for o in carried + objects if o != source), None)
+            if source is None or dest is None:
+                continue
+            _grasp(s, request, source)
+            s.steps.append({"action": "pour", "target": _target(request, dest)})
+        elif intent == "swap":
+            both = list(dict.fromkeys(carried + [x.root for x in args if x.kind == "object"]))
+            if len(both) >= 2:
+                s.steps.append({"action": "swap", "a": _target(request, both[0]), "b": _target(request, both[1])})
+        elif intent == "show":
+            target = (carried + [x.root for x in args])[:1]
+            if target:
+                s.steps.append({"action": "move_to", "target": _target(request, target[0])})
+        elif intent in ("move", "turn"):
+            obj = (carried + objects)[:1]
+            if obj and s.holding != obj[0]:
+                _grasp(s, request, obj[0])
+            if intent == "move":
+                offset = _offset(tokens, clause)
+                if offset is not None:
+                    s.steps.append({"action": "move", "offset": offset})
+            else:
+                s.steps.append({"action": "rotate", "degrees": _degrees(tokens, clause)})
+    return s.steps

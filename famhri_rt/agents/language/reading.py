@@ -1,0 +1,125 @@
+"""One reading of a command by the embedded grammar: clauses, their intents, the targets.
+
+:meth:`Reader.read` runs, in order: tokens and clauses (:mod:`.clauses`);
+grounding of the words the lexicon does not know, in one embedding batch
+(:mod:`.grounding`); mentions (:mod:`.mentions`); coreference into target
+entries (:mod:`.coreference`); the final intent of each clause: its verb's,
+refined by what the clause holds ("lift it 5 cm" is a ``move``, "take it to the
+plate" a ``put``), or for a verbless clause with targets, its cue or its
+embedding (:mod:`.intents`, one more batch).
+
+Readings are memoised per process by (words, categories): the planning agent
+reads the command again "with the command agent's grammar" at no cost.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from famhri_rt.gaze.words import clean_word
+
+from ..contracts import DEFAULT_CATEGORIES, CommandAnalysis, SpokenWord, TargetMention
+from .clauses import Clause, Token, quantity_tokens, split_clauses, tokenize, verb_intent
+from .coreference import Entry, resolve
+from .embedder import Embedder
+from .grounding import Grounder
+from .intents import IntentClassifier, cue_intent
+from .lexicon import DIRECTIONS, INTENT_VERBS
+from .mentions import find_mentions
+
+_MEMO_SIZE = 512
+_CARRY = INTENT_VERBS["pick"] | {"move", "bring", "carry", "transfer", "get", "take"}
+
+
+@dataclass
+class Reading:
+    """Tokens, clauses (with final intents) and target entries of one command."""
+
+    tokens: list[Token]
+    clauses: list[Clause]
+    entries: list[Entry]
+    analysis: CommandAnalysis
+
+
+class Reader:
+    """The embedded grammar over one shared embedder (``None``: the lexicon alone)."""
+
+    def __init__(self, embedder: Embedder | None) -> None:
+        self.embedder = embedder
+        self._grounders: dict[tuple[str, ...], Grounder] = {}
+        self._intents = IntentClassifier(embedder) if embedder is not None else None
+        self._memo: OrderedDict[tuple[tuple[str, ...], tuple[str, ...]], Reading] = OrderedDict()
+        if embedder is not None:  # encode the prototypes now, not in the first command
+            self.grounder(DEFAULT_CATEGORIES).by_embedding(["mug"])
+
+    def grounder(self, categories: Sequence[str]) -> Grounder:
+        """The grounder of one category set (built once)."""
+        key = tuple(categories)
+        if key not in self._grounders:
+            self._grounders[key] = Grounder(key, self.embedder)
+        return self._grounders[key]
+
+    def read(self, words: Sequence[SpokenWord], categories: Sequence[str]) -> Reading:
+        """The reading of ``words`` against ``categories`` (memoised)."""
+        key = (tuple(w.word for w in words), tuple(categories))
+        hit = self._memo.get(key)
+        if hit is not None:
+            self._memo.move_to_end(key)
+            return hit
+        reading = self._read(list(words), self.grounder(categories))
+        self._memo[key] = reading
+        if len(self._memo) > _MEMO_SIZE:
+            self._memo.popitem(last=False)
+        return reading
+
+    def _read(self, words: list[SpokenWord], grounder: Grounder) -> Reading:
+        tokens = tokenize([w.word for w in words])
+        clauses = split_clauses(tokens)
+        skip = quantity_tokens(clauses)
+        unknown = [t.text for t in tokens
+                   if t.i not in skip and t.text not in DIRECTIONS and verb_intent(tokens, t.i) is None
+                   and grounder.lexical(t.text, tokens[t.i - 1].text if t.i else None) is None and grounder.candidate(t.text)]
+        embedded = grounder.by_embedding(unknown) if unknown and self.embedder is not None else {}
+        mentions = find_mentions(tokens, clauses, skip, grounder, embedded)
+        entries = resolve(mentions, clauses)
+        self._final_intents(tokens, clauses, entries)
+        targets = [TargetMention(word=clean_word(words[e.mention.index].word), index=e.mention.index,
+                                 start=words[e.mention.index].start, end=words[e.mention.index].end, noun=e.noun,
+                                 category=e.category, kind=e.kind, same_as=e.same_as)  # type: ignore[arg-type]
+                   for e in entries]
+        return Reading(tokens, clauses, entries, CommandAnalysis(targets=targets))
+
+    def _final_intents(self, tokens: list[Token], clauses: list[Clause], entries: list[Entry]) -> None:
+        ask: list[int] = []
+        for k, c in enumerate(clauses):
+            here = [e for e in entries if e.mention.clause == k]
+            kinds = {q.kind for q in c.quantities}
+            if c.intent is None:
+                c.intent = cue_intent(tokens, c)
+                if c.intent is None and here:
+                    ask.append(k)
+                continue
+            verb = tokens[c.verb].text if c.verb is not None else ""
+            if c.intent in ("lift", "put", "pick") and "length" in kinds:
+                c.intent = "move"
+            elif c.intent == "lift":
+                c.intent = "pick"
+            elif c.intent == "turn" and "length" in kinds and "angle" not in kinds:
+                c.intent = "move"
+            if c.intent in ("pick", "put") and verb in _CARRY | {"put", "place", "set"}:
+                has_dest = any(e.mention.role in ("dest",) for e in here)
+                c.intent = "put" if has_dest else ("pick" if c.intent == "pick" or verb in _CARRY else "put")
+            if c.intent == "put" and verb == "move" and not any(e.mention.role == "dest" for e in here):
+                c.intent = "move" if any(tokens[i].text in DIRECTIONS for i in range(c.first, c.last + 1)) else c.intent
+        if ask and self._intents is not None:
+            found = self._intents.classify([_masked(tokens, clauses[k], entries) for k in ask])
+            for k, intent in zip(ask, found):
+                clauses[k].intent = None if intent == "none" else intent
+
+
+def _masked(tokens: list[Token], clause: Clause, entries: list[Entry]) -> str:
+    """The clause's words with each named target replaced by its category ("the mug ..." -> "the cup ...")."""
+    named = {e.mention.index: e.category for e in entries if e.mention.form == "noun" and e.kind == "object"}
+    return " ".join(named.get(i, tokens[i].raw) for i in range(clause.first, clause.last + 1))
