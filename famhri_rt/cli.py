@@ -14,6 +14,8 @@ from collections.abc import Sequence
 
 #: Subcommand modules, in the order ``famhri --help`` lists them.
 COMMAND_MODULES: tuple[str, ...] = (
+    "famhri_rt.commands.command",
+    "famhri_rt.commands.plan",
     "famhri_rt.commands.demo",
     "famhri_rt.commands.lint",
     "famhri_rt.commands.fuse",

@@ -12,8 +12,9 @@ The paper's rules (SPEC.md step 2), made deterministic:
   name when it says only the category ("the fruit" after "the mango"), unless
   "other" qualifies it; "the same plate" repeats the last plate.
 - **Indefinite antecedents**: "I want some fruit, I think this is better": the
-  indefinite is no target by itself; the next bare demonstrative is the target
-  and takes its category and noun.
+  indefinite (in a clause without an action verb) and the next bare
+  demonstrative are one target, at the demonstrative's word (where the user
+  looks), with the indefinite's category and noun.
 - **"one"** takes the category of the last named object in the same role
   ("this fruit on the plate and the other one on ...": the other one is a
   fruit), else of the last named object; with none it is ``stuff``.
@@ -61,16 +62,17 @@ def _patients_before(entries: list[Entry], clauses: list[Clause], clause: int) -
 def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
     """Target entries in order of first mention (see the module docstring)."""
     entries: list[Entry] = []
-    pending_indefinite: Mention | None = None
+    pending_indefinite: int | None = None  # entry of "some fruit", until a demonstrative claims it
     last_named: str | None = None
     last_by_role: dict[str, str] = {}
     for m in mentions:
         if m.form == "noun":
             assert m.category is not None
-            if m.det in INDEFINITES and m.count == 1 and m.role == "patient" and clauses[m.clause].intent is None:
-                pending_indefinite, last_named = m, m.category  # "I want some fruit": no target yet
-                continue
             last_named = last_by_role[m.role] = m.category
+            if m.det in INDEFINITES and m.count == 1 and m.role == "patient" and clauses[m.clause].intent is None:
+                pending_indefinite = len(entries)  # "I want some fruit": a demonstrative may name it later
+                entries.append(Entry(m, m.category, m.noun, "object"))
+                continue
             rep = None if (m.other or m.det in ("this", "that", "these", "those") or m.count > 1) else _repeat(entries, m)
             if rep is not None:
                 entries.append(Entry(m, entries[rep].category, m.noun, "object", rep))
@@ -80,8 +82,7 @@ def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
             entries.append(Entry(m, "table", m.noun, "position"))
         elif m.form in ("pronoun", "one"):
             if pending_indefinite is not None and m.count == 1 and not m.other:
-                p, pending_indefinite = pending_indefinite, None
-                entries.append(Entry(m, p.category or "stuff", p.noun, "object"))
+                entries[pending_indefinite].mention, pending_indefinite = m, None  # its gaze word is now "this"
                 continue
             if m.same and entries:
                 rep = next((i for i in range(len(entries) - 1, -1, -1) if entries[i].kind == "object"

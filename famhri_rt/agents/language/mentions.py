@@ -23,7 +23,7 @@ from dataclasses import dataclass
 from .clauses import Clause, Token
 from .grounding import Grounder, is_plural
 from .lexicon import (ANAPHORS, COMPOUNDS, COUNT_WORDS, DEICTIC_PLACES, DEMONSTRATIVES, DEST_PREPS, DETERMINERS, DIRECTIONS,
-                      FUNCTION_WORDS, INDEFINITES, LIQUIDS, OTHER_CUES, PLACE_NOUNS, PLURAL_DEMONSTRATIVES, SAME_CUES,
+                      FUNCTION_WORDS, INDEFINITES, LIGHT_VERBS, LIQUIDS, OTHER_CUES, PLACE_NOUNS, PLURAL_DEMONSTRATIVES, SAME_CUES,
                       SOURCE_PREPS, TABLE_NOUNS, WITH_PREPS)
 
 _BE = frozenset({"is", "are", "was", "were", "would", "will", "could", "should", "might", "must", "seems", "looks",
@@ -31,6 +31,8 @@ _BE = frozenset({"is", "are", "was", "were", "would", "will", "could", "should",
 _THINK = frozenset({"think", "thinks", "guess", "say", "believe", "know", "sure", "so", "such", "feel", "hope", "mean"})
 _SUBJECT_AFTER = frozenset({"this", "the", "it", "i", "you", "he", "she", "we", "they", "a", "one", "my", "there"})
 _PREPS = DEST_PREPS | SOURCE_PREPS | WITH_PREPS
+#: Words a noun phrase never reaches back over (verbs, subjects).
+_STOPS = _BE | LIGHT_VERBS | ANAPHORS | DEMONSTRATIVES - DETERMINERS | {"am", "are", "be", "been", "i", "you", "we", "me"}
 
 
 @dataclass
@@ -74,6 +76,8 @@ def _phrase(tokens: list[Token], head: int, floor: int) -> tuple[int, str | None
             count = COUNT_WORDS[w]
         elif w in DETERMINERS:
             det = det or w
+        elif w in _STOPS:
+            break
         elif w in FUNCTION_WORDS and w not in _PREPS and w not in ("and", "or", "then") or w.endswith(("ed", "est")):
             pass  # an adjective ("red", "ripe", "closest", "chopped")
         else:
@@ -117,6 +121,8 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             first, det, other, same, _, prep = _phrase(tokens, i, floor)
             if det is None and not other and not same and first == i:
                 continue  # a number: "one plate" is a noun phrase, "one more" is not a target
+            if first > floor and tokens[first - 1].text in _BE | {"am", "are"} and not other:
+                continue  # a predicate: "this is the one" names no second object
             out.append(Mention("one", i, first, k, None, None, det, other, same, 1, prep))
         elif w in DEMONSTRATIVES and not _determines(tokens, cats, i):
             prev = tokens[i - 1].text if i > 0 else ""
