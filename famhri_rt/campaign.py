@@ -66,6 +66,7 @@ def run_trial(command: str, seed: int, config: ExecutorConfig | None = None) -> 
     trial.faults = [f.to_json() for f in run.faults]
     if executor.unplanned_contact and trial.faults:
         trial.faults[-1]["contact"] = list(executor.unplanned_contact)
-    trial.effects = [v.to_json() for v in judge.judge(intended_effects(result.plan, scene, cfg.skills.geometry))]
+    trial.effects = [v.to_json() for v in judge.judge(intended_effects(result.plan, scene, cfg.skills.geometry),
+                                                      completed=run.completed)]
     trial.metrics = {k: v for k, v in run.metrics.items() if v is not None}
     return trial

@@ -6,8 +6,16 @@ rest; for a non-plate target the same test against that object); ``at`` ->
 spheres that left the cup rest on the target or its support
 (:func:`.predicates.pour_result`); ``swapped`` -> each within 2 cm of the
 other's starting place; ``held`` -> held and lifted; ``tcp_at`` -> the TCP
-within 1 cm of the hover point. Starting places are recorded by
-:class:`Judge` before the run.
+within 1 cm of the hover point; ``moved`` and ``turned`` -> the run completed
+and the object carried by the step (if any) is still in the fingers at the
+end (:func:`.predicates.held`). An empty-gripper motion, or one whose object
+the plan puts down later (no ``held`` effect of it in the list given to
+:meth:`Judge.judge`), needs the completed run only: where that object ends is
+its own ``on``/``at`` effect. How well the TCP tracked the motion is judged
+by the executor's metrics (tracking RMS), not here. Starting places are recorded by
+:class:`Judge` before the run; whether the run completed is given to
+:meth:`Judge.judge` (default: it did, as for a caller that judges only
+completed runs).
 """
 
 from __future__ import annotations
@@ -44,9 +52,16 @@ class Judge:
         self.world = world
         self.start = {oid: world.object_pose(oid)[0].copy() for oid in world.object_ids}
 
-    def holds(self, e: Effect) -> bool:
-        """Whether one effect holds now."""
+    def holds(self, e: Effect, completed: bool = True, kept: frozenset[str] | None = None) -> bool:
+        """Whether one effect holds now.
+
+        For ``moved``/``turned`` only: ``completed`` says the run reached its end, and ``kept`` names the
+        objects the plan still holds at its end (default: the effect's own objects).
+        """
         w = self.world
+        if e.kind in ("moved", "turned"):
+            must_hold = [o for o in e.objects if kept is None or o in kept]
+            return completed and all(predicates.held(w, o) for o in must_hold)
         if e.kind == "on":
             return predicates.on_plate(w, e.objects[0], e.objects[1])
         if e.kind == "at":
@@ -61,6 +76,7 @@ class Judge:
             return predicates.held_and_lifted(w, e.objects[0])
         return predicates.tcp_at(w, tuple(np.asarray(e.point, dtype=float)))  # type: ignore[arg-type]
 
-    def judge(self, effects: list[Effect]) -> list[Verdict]:
-        """A verdict per effect."""
-        return [Verdict(e, bool(self.holds(e))) for e in effects]
+    def judge(self, effects: list[Effect], completed: bool = True) -> list[Verdict]:
+        """A verdict per effect; ``completed`` says whether the run reached its end (see :meth:`holds`)."""
+        kept = frozenset(e.objects[0] for e in effects if e.kind == "held")
+        return [Verdict(e, bool(self.holds(e, completed, kept))) for e in effects]

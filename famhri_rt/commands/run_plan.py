@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     run_result = executor.run(result.plan)
     if viewer is not None:
         viewer.close()
-    verdicts = judge.judge(intended_effects(result.plan, scene, cfg.skills.geometry))
+    verdicts = judge.judge(intended_effects(result.plan, scene, cfg.skills.geometry), completed=run_result.completed)
     success = run_result.completed and all(v.held for v in verdicts)
     m = run_result.metrics
     metrics = {k: m[k] for k in ("duration_s", "tracking_rms_mm", "tracking_max_mm", "tick_median_us", "tick_p99_us",

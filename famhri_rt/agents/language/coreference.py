@@ -17,7 +17,7 @@ The paper's rules (SPEC.md step 2), made deterministic:
   looks), with the indefinite's category and noun.
 - **"one"** takes the category of the last named object in the same role
   ("this fruit on the plate and the other one on ...": the other one is a
-  fruit), else of the last named object; with none it is ``stuff``.
+  fruit; "this one on that plate and that one on ...": stuff); with none it is ``stuff``.
 - "it" with no antecedent at all is a new ``stuff`` target.
 """
 
@@ -90,7 +90,7 @@ def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
                 if rep is not None:
                     entries.append(Entry(m, entries[rep].category, None, "object", rep))
                     continue
-            category = (last_by_role.get(m.role) or last_named or "stuff") if m.form == "one" else "stuff"
+            category = (last_by_role.get(m.role) or "stuff") if m.form == "one" else "stuff"
             entries.extend(Entry(m, category, None, "object") for _ in range(m.count))
         else:  # anaphor
             ante = _patients_before(entries, clauses, m.clause)

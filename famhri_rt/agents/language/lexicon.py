@@ -81,7 +81,7 @@ INTENT_VERBS: dict[str, frozenset[str]] = {
     "show": frozenset("show point indicate locate find highlight hover identify touch".split()),
     "lift": frozenset("lift raise elevate lower".split()),
     "turn": frozenset("turn rotate twist spin revolve".split()),
-    "eat": frozenset("eat have taste try snack dine".split()),
+    "eat": frozenset("eat have taste try snack dine use".split()),
 }
 
 #: Words that look like verbs but carry no action of their own (the clause's intent comes from elsewhere).

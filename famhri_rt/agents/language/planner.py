@@ -19,7 +19,9 @@ move     move by the spoken distance along the spoken direction (default up), th
 turn     rotate by the spoken angle (+ = counter-clockwise; "clockwise", "right" negate), object picked first
 =======  =========================================================================
 
-A clause with no intent passes its targets on to the next clause that acts
+When eating (or putting with no destination said), a receptacle of the scene
+(a plate) is the destination whatever its preposition: "eat this off the
+plate", "I will use the plate". A clause with no intent passes its targets on to the next clause that acts
 ("I want some fruit, I think this is better, I want to eat with the plate").
 Distances are metres in the move frame (up, right, forward); angles degrees.
 """
@@ -103,6 +105,24 @@ def _pairs(args: list[_Arg], carried: list[int]) -> list[tuple[int, int]]:
     return pairs
 
 
+def _receptacles_as_destinations(request: PlanRequest, args: list[_Arg], intent: str, more: bool) -> list[_Arg]:
+    """Eating "off the plate" or "using" it, and "I will use the plate": a receptacle is where the food goes."""
+    has_dest = any(x.role in ("dest", "with") for x in args)
+    if has_dest and intent != "eat":
+        return args
+    others = [x for x in args if x.kind == "object" and not _receptacle(request, x.root)]
+    if not (others or more):
+        return args
+    return [_Arg(x.root, "dest", x.kind, x.category) if x.kind == "object" and _receptacle(request, x.root) else x
+            for x in args]
+
+
+def _receptacle(request: PlanRequest, root: int) -> bool:
+    ref = request.referred_of(root)
+    obj = request.scene.object(ref) if isinstance(ref, str) else None
+    return obj is not None and obj.receptacle
+
+
 def _offset(tokens: list[Token], clause: Clause) -> dict[str, float] | None:
     """The clause's distance along the sum of its direction words (a lifting verb alone means up)."""
     length = next((q.value for q in clause.quantities if q.kind == "length"), None)
@@ -140,6 +160,8 @@ def compile_plan(request: PlanRequest, reading: Reading) -> list[Step]:
             continue
         carried, s.pending = s.pending, []
         if intent in ("put", "eat"):
+            args = _receptacles_as_destinations(request, args, intent, bool(carried) or s.holding is not None)
+            objects = [x.root for x in args if x.kind == "object" and x.role in ("patient", "source")]
             pairs = _pairs(args, carried or ([s.holding] if s.holding is not None and not objects else []))
             if not pairs:
                 if intent == "eat" and (objects or carried):
