@@ -104,3 +104,9 @@ def test_only_scene_categories_are_grounded(analyse):
 def test_non_referential_words_are_skipped(analyse):
     assert summary(analyse("I think that this is the one")) == [("this", "stuff", "object", None)]
     assert summary(analyse("there is a mug, pick it up")) == [("mug", "cup", "object", None), ("it", "cup", "object", 0)]
+
+
+def test_there_after_a_destination_locates_it_and_is_no_second_place(analyse):
+    assert summary(analyse("move this one onto the plate over there")) == [("one", "stuff", "object", None),
+                                                                          ("plate", "plate", "object", None)]
+    assert summary(analyse("put it over there")) == [("it", "stuff", "object", None), ("there", "table", "position", None)]

@@ -65,63 +65,38 @@ def analyse_plan(text, scene):
     return result.plan
 
 
-# (text, categories of the distinct targets in order, effect kinds of the plan)
+# (text, categories of the distinct targets in order, what they are in examples/scene.json, effect kinds of the plan)
 ROWS = [
-    ("pick up the dragon fruit", ["fruit"], ["held"]),
-    ("put the mango on the plate", ["fruit", "plate"], ["on"]),
-    ("put the mango on the plate then pour something from the cup on it", ["fruit", "plate", "cup"], ["on", "poured", "held"]),
-    ("put this mango there", ["fruit", "table"], ["at"]),
-    ("put the mango and the apple on the plate", ["fruit", "fruit", "plate"], ["on", "on"]),
-    ("put the mango on the plate then put the apple on the other plate", ["fruit", "plate", "fruit", "plate"], ["on", "on"]),
-    ("grab the mug and lift up for 10 cm then turn it for 45 degrees", ["cup"], ["held", "moved", "turned"]),
-    ("swap the mango and the apple", ["fruit", "fruit"], ["swapped"]),
-    ("pick up this", ["stuff"], ["held"]),
-    ("put this on that", ["stuff", "stuff"], ["on"]),
-    ("put this on that then pour something from this on it", ["stuff", "stuff", "stuff"], ["on", "poured", "held"]),
-    ("put this there", ["stuff", "table"], ["at"]),
-    ("put this and this on that", ["stuff", "stuff", "stuff"], ["on", "on"]),
-    ("put this on this then put this on that", ["stuff", "stuff", "stuff", "stuff"], ["on", "on"]),
-    ("grab this and lift it up for five centimetres then turn it for thirty degrees", ["stuff"], ["held", "moved", "turned"]),
-    ("swap this and that", ["stuff", "stuff"], ["swapped"]),
-    ("show me the cup", ["cup"], ["tcp_at"]),
-    ("show me that", ["stuff"], ["tcp_at"]),
-    ("I want to eat this with the plate", ["stuff", "plate"], ["on"]),
-    ("I'm hungry, I want some fruit, I think this is better, I want to eat with the plate", ["fruit", "plate"], ["on"]),
-    ("I want to eat this using the plate, some cream from the cup on it would be better", ["stuff", "plate", "cup"],
-     ["on", "poured", "held"]),
+    ("pick up the dragon fruit", ["fruit"], ["fruit_1"], ["held"]),
+    ("put the mango on the plate", ["fruit", "plate"], ["fruit_1", "plate_1"], ["on"]),
+    ("put the mango on the plate then pour something from the cup on it", ["fruit", "plate", "cup"], ["fruit_1", "plate_1", "cup_1"], ["on", "poured", "held"]),
+    ("put this mango there", ["fruit", "table"], ["fruit_1", {"table": [0.45, -0.05]}], ["at"]),
+    ("put the mango and the apple on the plate", ["fruit", "fruit", "plate"], ["fruit_1", "fruit_2", "plate_1"], ["on", "on"]),
+    ("put the mango on the plate then put the apple on the other plate", ["fruit", "plate", "fruit", "plate"], ["fruit_1", "plate_1", "fruit_2", "plate_2"], ["on", "on"]),
+    ("grab the mug and lift up for 10 cm then turn it for 45 degrees", ["cup"], ["cup_1"], ["held", "moved", "turned"]),
+    ("swap the mango and the apple", ["fruit", "fruit"], ["fruit_1", "fruit_2"], ["swapped"]),
+    ("pick up this", ["stuff"], ["cup_1"], ["held"]),
+    ("put this on that", ["stuff", "stuff"], ["fruit_1", "plate_1"], ["on"]),
+    ("put this on that then pour something from this on it", ["stuff", "stuff", "stuff"], ["fruit_1", "plate_1", "cup_1"], ["on", "poured", "held"]),
+    ("put this there", ["stuff", "table"], ["fruit_1", {"table": [0.45, -0.05]}], ["at"]),
+    ("put this and this on that", ["stuff", "stuff", "stuff"], ["fruit_1", "fruit_2", "plate_1"], ["on", "on"]),
+    ("put this on this then put this on that", ["stuff", "stuff", "stuff", "stuff"], ["fruit_1", "plate_1", "fruit_2", "plate_2"], ["on", "on"]),
+    ("grab this and lift it up for five centimetres then turn it for thirty degrees", ["stuff"], ["cup_1"], ["held", "moved", "turned"]),
+    ("swap this and that", ["stuff", "stuff"], ["fruit_1", "fruit_2"], ["swapped"]),
+    ("show me the cup", ["cup"], ["cup_1"], ["tcp_at"]),
+    ("show me that", ["stuff"], ["cup_1"], ["tcp_at"]),
+    ("I want to eat this with the plate", ["stuff", "plate"], ["fruit_1", "plate_1"], ["on"]),
+    ("I'm hungry, I want some fruit, I think this is better, I want to eat with the plate", ["fruit", "plate"], ["fruit_1", "plate_1"], ["on"]),
+    ("I want to eat this using the plate, some cream from the cup on it would be better", ["stuff", "plate", "cup"], ["fruit_1", "plate_1", "cup_1"], ["on", "poured", "held"]),
 ]
 
 _SCENE = load_scene("examples/scene.json")
-_OBJECTS = {"fruit": ["fruit_1", "fruit_2"], "plate": ["plate_1", "plate_2"], "cup": ["cup_1", "cup_2"]}
-_STUFF_ORDER = {3: ["fruit_1", "plate_1", "cup_1"], 4: ["fruit_1", "plate_1", "fruit_2", "plate_2"]}
 
 
-def _referred(categories):
-    used: dict[str, int] = {}
-    stuff = _STUFF_ORDER.get(len(categories), ["fruit_1", "plate_1"] if len(categories) == 2 else ["cup_1"])
-    if categories == ["stuff", "stuff", "stuff"] and len(categories) == 3:
-        stuff = ["fruit_1", "fruit_2", "plate_1"]
-    out = []
-    for k, c in enumerate(categories):
-        if c == "table":
-            out.append({"table": [0.45, -0.05]})
-        elif c == "stuff":
-            out.append(stuff[k])
-        else:
-            out.append(_OBJECTS[c][used.get(c, 0)])
-            used[c] = used.get(c, 0) + 1
-    return out
-
-
-@pytest.mark.parametrize("text,categories,kinds", ROWS, ids=[r[0][:40] for r in ROWS])
-def test_paper_table_rows(text, categories, kinds, analyse, planner):
+@pytest.mark.parametrize("text,categories,referred,kinds", ROWS, ids=[r[0][:40] for r in ROWS])
+def test_paper_table_rows(text, categories, referred, kinds, analyse, planner):
     a = analyse(text)
     assert [a.targets[i].category for i in a.distinct()] == categories
-    referred = _referred(categories)
-    if text.startswith("put this on that then pour"):
-        referred = ["fruit_1", "plate_1", "cup_1"]
-    if text.startswith("swap this"):
-        referred = ["fruit_1", "fruit_2"]
     out = planner.plan(PlanRequest(text=text, analysis=a, referred=referred, scene=_SCENE))
     assert out.verified and out.attempts == 1, out.diagnostics
     assert sorted(e.kind for e in intended_effects(out.typed, _SCENE)) == sorted(kinds)

@@ -143,6 +143,9 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
         elif w in DEICTIC_PLACES:
             if w == "there" and nxt in _BE | {"are", "'re"}:
                 continue  # existential: "there is a cup"
+            if out and out[-1].form in ("noun", "pronoun", "one") and out[-1].role == "dest" and \
+                    all(tokens[j].text in ("over", "right", "just") for j in range(out[-1].index + 1, i)) and i - out[-1].index <= 2:
+                continue  # it locates the destination: "onto the plate over there"
             out.append(Mention("place", i, i, k, "table", None, w))
         elif w in PLACE_NOUNS and i > 0 and tokens[i - 1].text in DEMONSTRATIVES:
             out.append(Mention("place", i, i - 1, k, "table", w, tokens[i - 1].text))
