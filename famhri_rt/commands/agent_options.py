@@ -3,12 +3,14 @@
 ``--backend embedded`` (default) needs nothing; ``--backend openai`` takes
 ``--base-url``, ``--model``, ``--timeout`` and ``--record`` (else the
 ``FAMHRI_LLM_*`` environment variables, see docs/agents.md; the key only from
-the environment); ``--backend replay`` needs ``--replay FILE``.
+the environment); ``--backend replay`` needs ``--replay FILE``. The embedded
+backend's model load time goes to stderr.
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from famhri_rt.agents import BACKENDS, Backend, make_backend
@@ -33,4 +35,8 @@ def backend_from(args: argparse.Namespace) -> Backend:
         options["path"] = args.replay
     elif args.backend == "openai":
         options = {"base_url": args.base_url, "model": args.model, "timeout_s": args.timeout, "record_to": args.record}
-    return make_backend(args.backend, **options)
+    backend = make_backend(args.backend, **options)
+    load_s = getattr(backend, "model_load_s", None)
+    if load_s is not None:
+        sys.stderr.write(f"embedded agent: model loaded in {load_s:.1f} s\n")
+    return backend

@@ -54,6 +54,9 @@ class Embedder:
         if not os.path.isfile(os.path.join(model_dir, "model.safetensors")):
             raise ModelUnavailable(f"no model weights in {model_dir}; {INSTALL_HINT}")
         torch.set_num_threads(1)
+        from transformers.utils import logging as hf_logging
+
+        hf_logging.disable_progress_bar()  # no weight-loading bar on the CLI's stderr
         self._torch = torch
         self.model_dir = model_dir
         self.tokenizer = AutoTokenizer.from_pretrained(model_dir, local_files_only=True)
