@@ -24,6 +24,7 @@ from .quantities import Quantity, find_quantities
 
 _BOUNDARY = (",", ".", ";", "!", "?", ":")
 _VERB_OF = {w: intent for intent, ws in INTENT_VERBS.items() for w in ws}
+_LOOKING = frozenset({"look", "have", "take", "see", "inspect", "view", "glance"})
 _SUBJECTS = frozenset({"i", "you", "we", "i'd", "i'll", "could", "can", "would", "please", "let's", "maybe"})
 
 
@@ -62,15 +63,36 @@ def tokenize(raw_words: list[str]) -> list[Token]:
     return out
 
 
+def lemma(word: str) -> str | None:
+    """The action verb that ``word`` inflects ("picking", "placed", "dropping"), or ``None``.
+
+    Third-person "-s" forms are left out: "places" and "sets" are nouns far more often in a command.
+    """
+    if word in _VERB_OF:
+        return word
+    stems: list[str] = []
+    if word.endswith("ing") and len(word) > 5:
+        b = word[:-3]
+        stems = [b, b + "e", b[:-1] if len(b) > 2 and b[-1] == b[-2] else b]
+    elif word.endswith("ed") and len(word) > 4:
+        b = word[:-2]
+        stems = [b, word[:-1], b[:-1] if len(b) > 2 and b[-1] == b[-2] else b, b[:-1] + "y" if b.endswith("i") else b]
+    return next((st for st in stems if st in _VERB_OF), None)
+
+
 def verb_intent(tokens: list[Token], i: int) -> str | None:
     """The intent of token ``i`` as an action verb, or ``None`` (particles decide "pick up" and "put down")."""
     w = tokens[i].text
-    if w not in _VERB_OF:
+    nxt = [tokens[j].text for j in range(i + 1, min(i + 3, len(tokens)))]
+    if w in _LOOKING and ("at" in nxt or "look" in nxt or w in ("see", "inspect", "view")):
+        return "show"  # "look at", "have a look at", "let me see"
+    base = lemma(w)
+    if base is None:
         return None
     prev = tokens[i - 1].text if i > 0 else ""
-    if prev in ("the", "a", "this", "that", "my", "your") and w in ("hold", "set", "place", "spot", "turn"):
+    if prev in ("the", "a", "this", "that", "my", "your") and base in ("hold", "set", "place", "spot", "turn"):
         return None  # a noun: "the place", "a turn"
-    return _VERB_OF[w]
+    return _VERB_OF[base]
 
 
 def _starts_verb_phrase(tokens: list[Token], i: int) -> bool:

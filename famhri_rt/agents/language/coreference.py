@@ -7,7 +7,8 @@ The paper's rules (SPEC.md step 2), made deterministic:
   entry per object, all on the same word.
 - **Repeats** (``same_as``): "it"/"them" refer to the patient (the object acted
   on) of the nearest earlier clause, never to a target of their own clause
-  ("put the fruit on the plate then pour the cup on it": it = the fruit); a
+  ("put the fruit on the plate then pour the cup on it": it = the fruit), else
+  the object named before it in its own clause ("pick up the kiwi and slide it"); a
   definite noun repeats an earlier target with the same noun, or a specific
   name when it says only the category ("the fruit" after "the mango"), unless
   "other" qualifies it; "the same plate" repeats the last plate.
@@ -93,7 +94,7 @@ def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
             category = (last_by_role.get(m.role) or "stuff") if m.form == "one" else "stuff"
             entries.extend(Entry(m, category, None, "object") for _ in range(m.count))
         else:  # anaphor
-            ante = _patients_before(entries, clauses, m.clause)
+            ante = _patients_before(entries, clauses, m.clause) or _earlier_in_clause(entries, m)
             if not ante:
                 entries.extend(Entry(m, "stuff", None, "object") for _ in range(1 if m.det == "it" else m.count))
                 continue
@@ -101,6 +102,13 @@ def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
                 ante = ante[:1]
             entries.extend(Entry(m, entries[r].category, None, "object", r) for r in ante)
     return entries
+
+
+def _earlier_in_clause(entries: list[Entry], m: Mention) -> list[int]:
+    """"pick up the kiwi and slide it ...": the object named before "it" in its own clause."""
+    here = [i for i, e in enumerate(entries) if e.mention.clause == m.clause and e.kind == "object"
+            and e.mention.index < m.index and e.mention.role in ("patient", "source")]
+    return [entries[here[-1]].same_as if entries[here[-1]].same_as is not None else here[-1]] if here else []
 
 
 def _repeat(entries: list[Entry], m: Mention) -> int | None:

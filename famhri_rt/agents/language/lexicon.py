@@ -75,10 +75,10 @@ WITH_PREPS = frozenset({"with", "using", "via"})
 INTENT_VERBS: dict[str, frozenset[str]] = {
     "pick": frozenset("pick grab take get grasp hold fetch collect seize catch retrieve".split()),
     "put": frozenset("put place set drop lay move bring transfer stack leave position deposit relocate "
-                     "serve carry land".split()),
+                     "serve carry land park slide shift push nudge drag rest plonk pop".split()),
     "pour": frozenset("pour sprinkle drizzle tip empty spill splash dribble drip".split()),
     "swap": frozenset("swap switch exchange trade interchange reverse".split()),
-    "show": frozenset("show point indicate locate find highlight hover identify touch".split()),
+    "show": frozenset("show point indicate locate find highlight hover identify touch inspect".split()),
     "lift": frozenset("lift raise elevate lower".split()),
     "turn": frozenset("turn rotate twist spin revolve".split()),
     "eat": frozenset("eat have taste try snack dine use".split()),

@@ -28,6 +28,8 @@ from .lexicon import (ANAPHORS, COMPOUNDS, COUNT_WORDS, DEICTIC_PLACES, DEMONSTR
 
 _BE = frozenset({"is", "are", "was", "were", "would", "will", "could", "should", "might", "must", "seems", "looks",
                  "'s", "has", "had", "does"})
+_COPULA = frozenset({"is", "was", "'s", "seems", "looks", "feels"})
+_MODALS = frozenset({"would", "will", "could", "should", "might", "must", "may"})
 _THINK = frozenset({"think", "thinks", "guess", "say", "believe", "know", "sure", "so", "such", "feel", "hope", "mean"})
 _SUBJECT_AFTER = frozenset({"this", "the", "it", "i", "you", "he", "she", "we", "they", "a", "one", "my", "there"})
 _PREPS = DEST_PREPS | SOURCE_PREPS | WITH_PREPS
@@ -119,7 +121,7 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             out.append(m)
         elif w == "one" and i > floor and tokens[i - 1].text not in ("no",) and nxt != "of" and cats[i + 1 if i + 1 < n else i] is None:
             first, det, other, same, _, prep = _phrase(tokens, i, floor)
-            if det is None and not other and not same and first == i:
+            if det == "which" or (det is None and not other and not same and first == i):
                 continue  # a number: "one plate" is a noun phrase, "one more" is not a target
             if first > floor and tokens[first - 1].text in _BE | {"am", "are"} and not other:
                 continue  # a predicate: "this is the one" names no second object
@@ -128,16 +130,17 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             prev = tokens[i - 1].text if i > 0 else ""
             if w == "that" and (prev in _THINK or nxt in _SUBJECT_AFTER or (i > 0 and cats[i - 1] is not None)):
                 continue  # complementiser or relative: "I think that this ...", "the cup that is ..."
+            if prev in ("after", "before", "like", "than") or (w == "that" and nxt in ("way", "much")):
+                continue  # "after that", "like this": no object
             count = COUNT_WORDS.get(nxt, 2 if w in PLURAL_DEMONSTRATIVES else 1)
             first, _, other, same, _, prep = _phrase(tokens, i, floor)
             out.append(Mention("pronoun", i, first, k, None, None, w, other, same, count, prep))
         elif w in ANAPHORS:
             prev = tokens[i - 1].text if i > 0 else ""
-            if w == "it" and nxt in _BE and prev not in _PREPS and k == clause_of.get(i - 1, -1) and \
-                    not _after_verb(tokens, clauses[k], i):
-                continue  # expletive: "it would be better"
-            if w == "it" and nxt in _BE and i == floor:
-                continue
+            nxt2 = tokens[i + 2].text if i + 2 < n else ""
+            expletive = nxt in _COPULA or (nxt in _MODALS and nxt2 in ("be", "look", "seem"))
+            if w == "it" and expletive and prev not in _PREPS and not _after_verb(tokens, clauses[k], i):
+                continue  # expletive: "it would be better", "it is nice"
             _, _, _, _, _, prep = _phrase(tokens, i, floor)
             out.append(Mention("anaphor", i, i, k, None, None, w, False, False, 2 if w == "them" else 1, prep))
         elif w in DEICTIC_PLACES:
@@ -151,7 +154,7 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             out.append(Mention("place", i, i - 1, k, "table", w, tokens[i - 1].text))
         elif w in TABLE_NOUNS:
             first, det, *_rest, prep = _phrase(tokens, i, floor)
-            anchored = any(m.form == "place" and m.clause == k and m.noun is None for m in out)
+            anchored = any(m.form == "place" and m.clause == k and m.noun not in TABLE_NOUNS for m in out)
             if prep in DEST_PREPS and not anchored:
                 out.append(Mention("place", i, first, k, "table", w, det, prep=prep))
     return out

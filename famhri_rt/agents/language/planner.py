@@ -12,7 +12,8 @@ hand holds; per clause intent:
 pick     pick + close_gripper the clause's object (lifted and held)
 put/eat  for each (object, destination) pair: pick + close (unless held), put, open;
          objects before a destination go to it ("the mango and the apple on the plate")
-pour     pick + close the source (a "from" target, else the cup), pour onto the destination; stays closed
+pour     pick + close the source (the pourable target, a "from" one first), pour onto the destination
+         (an "on"/"over" target, else another, else what was last put down); stays closed
 swap     swap the two objects
 show     move_to the target
 move     move by the spoken distance along the spoken direction (default up), the clause's object picked first
@@ -54,6 +55,7 @@ class _Arg:
 class _State:
     steps: list[Step] = field(default_factory=lambda: [{"action": "open_gripper"}])
     holding: int | None = None
+    last_put: int | None = None
     pending: list[int] = field(default_factory=list)
 
 
@@ -88,7 +90,7 @@ def _grasp(s: _State, request: PlanRequest, root: int) -> None:
 def _release_at(s: _State, request: PlanRequest, root: int, dest: int) -> None:
     _grasp(s, request, root)
     s.steps += [{"action": "put", "target": _target(request, dest)}, {"action": "open_gripper"}]
-    s.holding = None
+    s.holding, s.last_put = None, root
 
 
 def _pairs(args: list[_Arg], carried: list[int]) -> list[tuple[int, int]]:
@@ -105,6 +107,22 @@ def _pairs(args: list[_Arg], carried: list[int]) -> list[tuple[int, int]]:
     return pairs
 
 
+def _pour_roles(request: PlanRequest, args: list[_Arg], carried: list[int], s: _State) -> tuple[int | None, int | None]:
+    """(source, destination) of a pour: the pourable object named (a "from" one first, else the held one);
+    the destination a "on"/"over"/"with" target, else another named one, else what was last put down."""
+    pourable = [x.root for x in args if x.kind == "object" and _flag(request, x.root, "pourable")]
+    source = next((x.root for x in args if x.role == "source" and x.root in pourable), None)
+    if source is None:
+        source = pourable[0] if pourable else s.holding
+    others = [x for x in args if x.root != source]
+    dest = next((x.root for x in others if x.role in ("dest", "with")), None)
+    if dest is None:
+        dest = next((x.root for x in others), None)
+    if dest is None:
+        dest = next((o for o in carried if o != source), s.last_put)
+    return source, dest
+
+
 def _receptacles_as_destinations(request: PlanRequest, args: list[_Arg], intent: str, more: bool) -> list[_Arg]:
     """Eating "off the plate" or "using" it, and "I will use the plate": a receptacle is where the food goes."""
     has_dest = any(x.role in ("dest", "with") for x in args)
@@ -118,9 +136,14 @@ def _receptacles_as_destinations(request: PlanRequest, args: list[_Arg], intent:
 
 
 def _receptacle(request: PlanRequest, root: int) -> bool:
+    return _flag(request, root, "receptacle")
+
+
+def _flag(request: PlanRequest, root: int, flag: str) -> bool:
+    """The scene flag (``receptacle``, ``pourable``, ``graspable``) of what target ``root`` refers to."""
     ref = request.referred_of(root)
     obj = request.scene.object(ref) if isinstance(ref, str) else None
-    return obj is not None and obj.receptacle
+    return obj is not None and bool(getattr(obj, flag))
 
 
 def _offset(tokens: list[Token], clause: Clause) -> dict[str, float] | None:
@@ -177,13 +200,7 @@ def compile_plan(request: PlanRequest, reading: Reading) -> list[Step]:
             if pick:
                 _grasp(s, request, pick[0])
         elif intent == "pour":
-            source = next((x.root for x in args if x.role == "source"), None)
-            if source is None:
-                cups = [x.root for x in args if x.role == "patient" and x.category == "cup"]
-                source = cups[0] if cups else (s.holding if s.holding is not None else (objects[:1] or [None])[0])
-            dest = next((x.root for x in args if x.role in ("dest", "with") and x.root != source), None)
-            if dest is None:
-                dest = next((o for o in carried + objects if o != source), None)
+            source, dest = _pour_roles(request, args, carried, s)
             if source is None or dest is None:
                 continue
             _grasp(s, request, source)

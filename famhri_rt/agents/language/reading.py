@@ -27,7 +27,7 @@ from .embedder import Embedder
 from .grounding import Grounder
 from .intents import IntentClassifier, cue_intent
 from .lexicon import DIRECTIONS, INTENT_VERBS
-from .mentions import find_mentions
+from .mentions import find_mentions, liquid_in
 
 _MEMO_SIZE = 512
 _CARRY = INTENT_VERBS["pick"] | {"move", "bring", "carry", "transfer", "get", "take"}
@@ -98,9 +98,16 @@ class Reader:
             kinds = {q.kind for q in c.quantities}
             if c.intent is None:
                 c.intent = cue_intent(tokens, c)
+                if c.intent is None and any(e.kind == "position" for e in here) and len(here) > 1:
+                    c.intent = "put"  # "this belongs over there"
                 if c.intent is None and here:
                     ask.append(k)
                 continue
+            if c.intent not in ("pour", "swap", "show") and liquid_in(tokens, c) is not None:
+                c.intent = "pour"  # "it could use a splash of milk from the glass": the liquid tells
+                continue
+            if c.intent == "pick" and any(e.kind == "position" for e in here):
+                c.intent = "put"  # "take it there"
             verb = tokens[c.verb].text if c.verb is not None else ""
             if c.intent in ("lift", "put", "pick") and "length" in kinds:
                 c.intent = "move"
