@@ -1,7 +1,8 @@
 """Tokens and clauses of a spoken command, and each clause's action by its verb.
 
 A command is cut into clauses (one intended step each) before a sequence word
-("then", "after that", "finally"), after punctuation that Whisper writes
+("then", "after that", "finally"), before a word that opens a clause to be
+done first ("once", "when", "after"), after punctuation that Whisper writes
 (``, . ; ! ?``), and before an "and" that starts a new verb phrase ("grab the
 cup and lift it"). An "and" inside a list of objects ("the mango and the
 apple") does not cut.
@@ -19,7 +20,7 @@ from dataclasses import dataclass, field
 
 from famhri_rt.gaze.words import clean_word
 
-from .lexicon import INTENT_VERBS, LIGHT_VERBS, SEQUENCE_WORDS
+from .lexicon import FIRST_CLAUSE_WORDS, INTENT_VERBS, LIGHT_VERBS, SEQUENCE_WORDS
 from .quantities import Quantity, find_quantities
 
 _BOUNDARY = (",", ".", ";", "!", "?", ":")
@@ -83,14 +84,14 @@ def lemma(word: str) -> str | None:
 def verb_intent(tokens: list[Token], i: int) -> str | None:
     """The intent of token ``i`` as an action verb, or ``None`` (particles decide "pick up" and "put down")."""
     w = tokens[i].text
-    nxt = [tokens[j].text for j in range(i + 1, min(i + 3, len(tokens)))]
+    nxt = [tokens[j].text for j in range(i + 1, min(i + 4, len(tokens)))]
     if w in _LOOKING and ("at" in nxt or "look" in nxt or w in ("see", "inspect", "view")):
         return "show"  # "look at", "have a look at", "let me see"
     base = lemma(w)
     if base is None:
         return None
     prev = tokens[i - 1].text if i > 0 else ""
-    if prev in ("the", "a", "this", "that", "my", "your") and base in ("hold", "set", "place", "spot", "turn"):
+    if prev in ("the", "a", "this", "that", "my", "your") and base in ("hold", "set", "place", "spot", "turn", "hand"):
         return None  # a noun: "the place", "a turn"
     return _VERB_OF[base]
 
@@ -114,6 +115,8 @@ def split_clauses(tokens: list[Token]) -> list[Clause]:
             if not (t.text == "next" and t.i + 1 < len(tokens) and tokens[t.i + 1].text == "to"):
                 cuts.add(j)
         if t.text == "and" and _starts_verb_phrase(tokens, t.i + 1) and t.i > 0:
+            cuts.add(t.i)
+        if t.text in FIRST_CLAUSE_WORDS and t.i > 0 and not (t.i + 1 < len(tokens) and tokens[t.i + 1].text == "that"):
             cuts.add(t.i)
     bounds = sorted(c for c in cuts if 0 < c < len(tokens))
     starts = [0, *bounds]

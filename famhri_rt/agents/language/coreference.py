@@ -54,9 +54,11 @@ def _patients_before(entries: list[Entry], clauses: list[Clause], clause: int) -
         if not here:
             continue
         roots = [entries[i].same_as if entries[i].same_as is not None else i for i in here]
-        patients = [r for i, r in zip(here, roots) if entries[i].mention.role in ("patient", "source")]
-        picked = patients or roots
-        return list(dict.fromkeys(picked))
+        for roles in (("patient",), ("dest", "with"), ("source",)):  # the object acted on, else where it went
+            picked = [r for i, r in zip(here, roots) if entries[i].mention.role in roles]
+            if picked:
+                return list(dict.fromkeys(picked))
+        return list(dict.fromkeys(roots))
     return []
 
 

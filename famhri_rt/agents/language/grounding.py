@@ -24,7 +24,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from .embedder import Embedder
-from .lexicon import CATEGORY_NOUNS, COMPOUNDS, FUNCTION_WORDS, LIQUIDS, NON_TARGETS, PLACE_NOUNS, TABLE_NOUNS
+from .lexicon import CATEGORY_NOUNS, COMPOUNDS, FUNCTION_WORDS, LIQUIDS, NON_TARGETS, PLACE_NOUNS, QUANTIFIERS, TABLE_NOUNS
 
 ACCEPT = 0.55
 WEAK = 0.42
@@ -84,8 +84,10 @@ class Grounder:
 
     def candidate(self, word: str) -> bool:
         """Whether an unknown ``word`` is worth an embedding look-up (a content word, not a known non-object)."""
+        if word.endswith(("er", "est", "ly", "ed", "ing")):
+            return False  # comparatives, adverbs and verb forms ("riper", "gently", "served") are no objects
         return (len(word) > 2 and word.isalpha() and word not in FUNCTION_WORDS and word not in NON_TARGETS
-                and word not in LIQUIDS and word not in PLACE_NOUNS and word not in TABLE_NOUNS)
+                and word not in LIQUIDS and word not in PLACE_NOUNS and word not in TABLE_NOUNS and word not in QUANTIFIERS)
 
     def _prototypes(self) -> tuple[np.ndarray, np.ndarray]:
         if self._proto is None:

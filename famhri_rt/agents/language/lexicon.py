@@ -45,9 +45,20 @@ TABLE_NOUNS = frozenset({"table", "desk", "counter", "tabletop", "surface"})
 LIQUIDS = frozenset("cream milk water juice coffee tea sauce honey syrup yogurt yoghurt soup dressing oil wine "
                     "liquid drink chocolate custard".split())
 
-#: Nouns that are never a target (the people, the robot, units).
+#: Nouns that are never a target (the people, the robot, units, meals).
 NON_TARGETS = frozenset("robot arm gripper hand hands fingers me you i we us somebody someone person thing things "
-                        "bit way time moment something anything everything degrees degree".split())
+                        "bit way time moment something anything everything degrees degree dessert snack lunch dinner "
+                        "breakfast meal food treat day".split())
+
+#: Nouns of amount before "of" ("a piece of fruit", "a couple of cups"): never the head of a mention.
+QUANTIFIERS = frozenset("piece pieces bit bits slice slices kind sort type couple pair lot lots drop splash dash "
+                        "spoonful bunch".split())
+
+#: Verbs whose object "that"/"this" is the situation, not a thing ("sort that out", "fix that").
+ABSTRACT_VERBS = frozenset("fix sort do correct change handle undo redo repeat mean said try solve".split())
+
+#: Words that open a clause that happens first ("..., once it is on the dish"; "after you put ...").
+FIRST_CLAUSE_WORDS = frozenset({"once", "when", "after"})
 
 #: Pronouns that point at a new object through gaze.
 DEMONSTRATIVES = frozenset({"this", "that", "these", "those"})
@@ -73,9 +84,9 @@ WITH_PREPS = frozenset({"with", "using", "via"})
 
 #: Verbs (and verb phrases by their first word) of each intent; particles follow in PARTICLES.
 INTENT_VERBS: dict[str, frozenset[str]] = {
-    "pick": frozenset("pick grab take get grasp hold fetch collect seize catch retrieve".split()),
+    "pick": frozenset("pick grab take get grasp hold fetch collect seize catch retrieve hand pass give".split()),
     "put": frozenset("put place set drop lay move bring transfer stack leave position deposit relocate "
-                     "serve carry land park slide shift push nudge drag rest plonk pop".split()),
+                     "serve carry land park slide shift push nudge drag rest plonk pop arrange".split()),
     "pour": frozenset("pour sprinkle drizzle tip empty spill splash dribble drip".split()),
     "swap": frozenset("swap switch exchange trade interchange reverse".split()),
     "show": frozenset("show point indicate locate find highlight hover identify touch inspect".split()),
@@ -87,7 +98,7 @@ INTENT_VERBS: dict[str, frozenset[str]] = {
 #: Words that look like verbs but carry no action of their own (the clause's intent comes from elsewhere).
 LIGHT_VERBS = frozenset("want wanna would like love need think guess feel am is are was be been being it's i'm "
                         "prefer wish hope please could can will shall should may might must do does did let "
-                        "help make go give hand pass looks look seems".split())
+                        "help make go looks look seems".split())
 
 #: Phrases that mean a swap without a swap verb ("the fruits are in the wrong places").
 SWAP_CUES = frozenset({"wrong", "mixed", "swapped", "switched", "around", "backwards"})

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 
 from .clauses import Clause, Token
 from .grounding import Grounder, is_plural
-from .lexicon import (ANAPHORS, COMPOUNDS, COUNT_WORDS, DEICTIC_PLACES, DEMONSTRATIVES, DEST_PREPS, DETERMINERS, DIRECTIONS,
-                      FUNCTION_WORDS, INDEFINITES, LIGHT_VERBS, LIQUIDS, OTHER_CUES, PLACE_NOUNS, PLURAL_DEMONSTRATIVES, SAME_CUES,
-                      SOURCE_PREPS, TABLE_NOUNS, WITH_PREPS)
+from .lexicon import (ABSTRACT_VERBS, ANAPHORS, COMPOUNDS, COUNT_WORDS, DEICTIC_PLACES, DEMONSTRATIVES, DEST_PREPS, DETERMINERS, DIRECTIONS,
+                      FUNCTION_WORDS, INDEFINITES, INTENT_VERBS, LIGHT_VERBS, LIQUIDS, OTHER_CUES, PLACE_NOUNS, PLURAL_DEMONSTRATIVES, SAME_CUES,
+                      QUANTIFIERS, SOURCE_PREPS, TABLE_NOUNS, WITH_PREPS)
 
 _BE = frozenset({"is", "are", "was", "were", "would", "will", "could", "should", "might", "must", "seems", "looks",
                  "'s", "has", "had", "does"})
@@ -34,7 +34,8 @@ _THINK = frozenset({"think", "thinks", "guess", "say", "believe", "know", "sure"
 _SUBJECT_AFTER = frozenset({"this", "the", "it", "i", "you", "he", "she", "we", "they", "a", "one", "my", "there"})
 _PREPS = DEST_PREPS | SOURCE_PREPS | WITH_PREPS
 #: Words a noun phrase never reaches back over (verbs, subjects).
-_STOPS = _BE | LIGHT_VERBS | ANAPHORS | DEMONSTRATIVES - DETERMINERS | {"am", "are", "be", "been", "i", "you", "we", "me"}
+_STOPS = (_BE | LIGHT_VERBS | ANAPHORS | DEMONSTRATIVES - DETERMINERS | {"am", "are", "be", "been", "i", "you", "we", "me"}
+          | frozenset().union(*INTENT_VERBS.values())) - {"empty"}  # "that empty spot": an adjective here
 
 
 @dataclass
@@ -76,8 +77,12 @@ def _phrase(tokens: list[Token], head: int, floor: int) -> tuple[int, str | None
             same = True
         elif w in COUNT_WORDS:
             count = COUNT_WORDS[w]
+        elif w == "of" and j - 2 >= floor and tokens[j - 2].text in ("one", "either", "each", "any", "which"):
+            count = 1  # "one of the plates": one object of a plural
         elif w in DETERMINERS:
             det = det or w
+        elif w in QUANTIFIERS:
+            pass  # "a piece of fruit": the determiner is the quantifier's
         elif w in _STOPS:
             break
         elif w in FUNCTION_WORDS and w not in _PREPS and w not in ("and", "or", "then") or w.endswith(("ed", "est")):
@@ -112,6 +117,8 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
         if cats[i] is not None:
             if i + 1 < n and cats[i + 1] is not None and not t.boundary:
                 continue  # a modifier: "coffee mug", "orange cup"
+            if nxt == "of" and w in QUANTIFIERS | {"pieces", "piece"}:
+                continue  # "a piece of fruit": the fruit is the mention
             compound = i > floor and (tokens[i - 1].text, w) in COMPOUNDS
             first, det, other, same, count, prep = _phrase(tokens, i - 1 if compound else i, floor)
             plural = is_plural(w)
@@ -132,13 +139,20 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
                 continue  # complementiser or relative: "I think that this ...", "the cup that is ..."
             if prev in ("after", "before", "like", "than") or (w == "that" and nxt in ("way", "much")):
                 continue  # "after that", "like this": no object
+            if prev in ABSTRACT_VERBS:
+                continue  # "sort that out": the situation, no object
             count = COUNT_WORDS.get(nxt, 2 if w in PLURAL_DEMONSTRATIVES else 1)
             first, _, other, same, _, prep = _phrase(tokens, i, floor)
             out.append(Mention("pronoun", i, first, k, None, None, w, other, same, count, prep))
-        elif w in ANAPHORS:
+        elif w in ANAPHORS or w == "it's":
             prev = tokens[i - 1].text if i > 0 else ""
-            nxt2 = tokens[i + 2].text if i + 2 < n else ""
-            expletive = nxt in _COPULA or (nxt in _MODALS and nxt2 in ("be", "look", "seem"))
+            if w == "it's":  # "once it's on the dish": "it" and its copula in one word
+                w, nxt, nxt2 = "it", "is", nxt
+            else:
+                nxt2 = tokens[i + 2].text if i + 2 < n else ""
+            if prev in ABSTRACT_VERBS:
+                continue
+            expletive = (nxt in _COPULA or (nxt in _MODALS and nxt2 in ("be", "look", "seem"))) and nxt2 not in _PREPS
             if w == "it" and expletive and prev not in _PREPS and not _after_verb(tokens, clauses[k], i):
                 continue  # expletive: "it would be better", "it is nice"
             _, _, _, _, _, prep = _phrase(tokens, i, floor)
@@ -150,8 +164,9 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
                     all(tokens[j].text in ("over", "right", "just") for j in range(out[-1].index + 1, i)) and i - out[-1].index <= 2:
                 continue  # it locates the destination: "onto the plate over there"
             out.append(Mention("place", i, i, k, "table", None, w))
-        elif w in PLACE_NOUNS and i > 0 and tokens[i - 1].text in DEMONSTRATIVES:
-            out.append(Mention("place", i, i - 1, k, "table", w, tokens[i - 1].text))
+        elif w in PLACE_NOUNS and _phrase(tokens, i, floor)[1] in DEMONSTRATIVES:
+            first, det, *_ = _phrase(tokens, i, floor)
+            out.append(Mention("place", i, first, k, "table", w, det))
         elif w in TABLE_NOUNS:
             first, det, *_rest, prep = _phrase(tokens, i, floor)
             anchored = any(m.form == "place" and m.clause == k and m.noun not in TABLE_NOUNS for m in out)

@@ -34,7 +34,7 @@ from typing import Any
 
 from ..contracts import PlanRequest, Referred
 from .clauses import Clause, Token
-from .lexicon import CLOCKWISE, COUNTER_CLOCKWISE, DIRECTIONS
+from .lexicon import CLOCKWISE, COUNTER_CLOCKWISE, DIRECTIONS, FIRST_CLAUSE_WORDS
 from .mentions import Mention, _phrase
 from .reading import Reading
 
@@ -57,6 +57,8 @@ class _State:
     holding: int | None = None
     last_put: int | None = None
     pending: list[int] = field(default_factory=list)
+    pending_dests: list[_Arg] = field(default_factory=list)
+    waiting_intent: str | None = None
 
 
 def _target(request: PlanRequest, root: int) -> Any:
@@ -93,18 +95,31 @@ def _release_at(s: _State, request: PlanRequest, root: int, dest: int) -> None:
     s.holding, s.last_put = None, root
 
 
-def _pairs(args: list[_Arg], carried: list[int]) -> list[tuple[int, int]]:
-    """(object, destination) pairs: each destination takes the objects named since the last one."""
-    pairs, waiting = [], list(carried)
+def _pairs(request: PlanRequest, args: list[_Arg], carried: list[int]) -> list[tuple[int, int]]:
+    """(object, destination) pairs: each destination takes the objects named since the last one, and
+    objects named after the last destination go there too ("onto that plate, put the peach"). A "with"
+    target is a destination only when it is a receptacle ("eat this with the plate", not "the kiwi with the mango")."""
+    pairs, waiting, last = [], list(carried), None
     for x in args:
-        if x.role in ("dest", "with"):
+        if x.role == "dest" or (x.role == "with" and _receptacle(request, x.root)):
             pairs += [(o, x.root) for o in waiting]
-            waiting = []
+            waiting, last = [], x.root
         elif x.kind == "object":
             waiting.append(x.root)
-    if waiting and pairs:  # "put on the plate the mango": trailing objects go to the last destination
-        pairs += [(o, pairs[-1][1]) for o in waiting]
+    if waiting and last is not None:
+        pairs += [(o, last) for o in waiting]
     return pairs
+
+
+def _in_order(clauses: list[Clause], tokens: list[Token]) -> list[Clause]:
+    """The clauses in the order of their steps: one opened by "once", "when" or "after" goes before the one it follows."""
+    out = list(clauses)
+    for k in range(1, len(out)):
+        first = out[k].first
+        after_that = first + 1 < len(tokens) and tokens[first + 1].text == "that"
+        if tokens[first].text in FIRST_CLAUSE_WORDS and not after_that:
+            out[k - 1], out[k] = out[k], out[k - 1]
+    return out
 
 
 def _pour_roles(request: PlanRequest, args: list[_Arg], carried: list[int], s: _State) -> tuple[int | None, int | None]:
@@ -146,12 +161,15 @@ def _flag(request: PlanRequest, root: int, flag: str) -> bool:
     return obj is not None and bool(getattr(obj, flag))
 
 
-def _offset(tokens: list[Token], clause: Clause) -> dict[str, float] | None:
-    """The clause's distance along the sum of its direction words (a lifting verb alone means up)."""
+def _offset(tokens: list[Token], clause: Clause, previous: Clause | None = None) -> dict[str, float] | None:
+    """The clause's distance along the sum of its direction words (a lifting verb alone means up); a clause
+    that gives only the distance takes the directions of the one before ("a bit to the left, say 8 cm")."""
     length = next((q.value for q in clause.quantities if q.kind == "length"), None)
     if length is None:
         return None
     words = [tokens[i].text for i in range(clause.first, clause.last + 1)]
+    if previous is not None and not any(w in DIRECTIONS for w in words):
+        words += [tokens[i].text for i in range(previous.first, previous.last + 1)]
     dirs = [DIRECTIONS[w] for w in words if w in DIRECTIONS and w not in _VERB_DIRECTIONS]
     dirs = dirs or [DIRECTIONS[w] for w in words if w in _VERB_DIRECTIONS] or [(1.0, 0.0, 0.0)]
     axis = [sum(d[k] for d in dirs) for k in range(3)]
@@ -174,23 +192,27 @@ def compile_plan(request: PlanRequest, reading: Reading) -> list[Step]:
     """The steps of the plan (canonical JSON dicts) for ``request`` (see the module docstring)."""
     s = _State()
     tokens = reading.tokens
-    for clause in reading.clauses:
+    ordered = _in_order(reading.clauses, tokens)
+    for k, clause in enumerate(ordered):
+        previous = ordered[k - 1] if k else None
         args = _args(request, tokens, clause)
         intent = clause.intent
         objects = [x.root for x in args if x.kind == "object" and x.role in ("patient", "source")]
         if intent is None:
-            s.pending += [x.root for x in args if x.kind == "object"]
+            s.pending += [x.root for x in args if x.kind == "object" and (x.role in ("patient", "source") or (
+                x.role == "with" and not _receptacle(request, x.root)))]  # "I'd go with that"
+            s.pending_dests += [x for x in args if x.role == "dest" or (x.role == "with" and _receptacle(request, x.root))]
             continue
         carried, s.pending = s.pending, []
         if intent in ("put", "eat"):
             args = _receptacles_as_destinations(request, args, intent, bool(carried) or s.holding is not None)
+            if not any(x.role == "dest" for x in args):
+                args = args + s.pending_dests
+            s.pending_dests = []
             objects = [x.root for x in args if x.kind == "object" and x.role in ("patient", "source")]
-            pairs = _pairs(args, carried or ([s.holding] if s.holding is not None and not objects else []))
-            if not pairs:
-                if intent == "eat" and (objects or carried):
-                    _grasp(s, request, (carried + objects)[0])
-                else:
-                    s.pending = carried + objects
+            pairs = _pairs(request, args, carried or ([s.holding] if s.holding is not None and not objects else []))
+            if not pairs:  # where to comes later ("I'll have that one, on this dish please"), or never
+                s.pending, s.waiting_intent = carried + objects, intent
                 continue
             for obj, dest in pairs:
                 if obj != dest:
@@ -218,9 +240,21 @@ def compile_plan(request: PlanRequest, reading: Reading) -> list[Step]:
             if obj and s.holding != obj[0]:
                 _grasp(s, request, obj[0])
             if intent == "move":
-                offset = _offset(tokens, clause)
+                offset = _offset(tokens, clause, previous)
                 if offset is not None:
                     s.steps.append({"action": "move", "offset": offset})
             else:
                 s.steps.append({"action": "rotate", "degrees": _degrees(tokens, clause)})
+    _flush(s, request)
     return s.steps
+
+
+def _flush(s: _State, request: PlanRequest) -> None:
+    """At the end: objects still waiting go to destinations still waiting ("..., this one, on the plate please");
+    something to eat with nowhere said is held up."""
+    pairs = _pairs(request, s.pending_dests, s.pending) if s.pending_dests else []
+    for obj, dest in pairs:
+        if obj != dest:
+            _release_at(s, request, obj, dest)
+    if not pairs and s.pending and s.waiting_intent == "eat":
+        _grasp(s, request, s.pending[0])

@@ -21,16 +21,19 @@ from dataclasses import dataclass
 from famhri_rt.gaze.words import clean_word
 
 from ..contracts import DEFAULT_CATEGORIES, CommandAnalysis, SpokenWord, TargetMention
-from .clauses import Clause, Token, quantity_tokens, split_clauses, tokenize, verb_intent
+from .clauses import Clause, Token, lemma, quantity_tokens, split_clauses, tokenize, verb_intent
 from .coreference import Entry, resolve
 from .embedder import Embedder
 from .grounding import Grounder
 from .intents import IntentClassifier, cue_intent
-from .lexicon import DIRECTIONS, INTENT_VERBS
+from .lexicon import DEST_PREPS, DIRECTIONS, FUNCTION_WORDS, INTENT_VERBS, SOURCE_PREPS, WITH_PREPS
 from .mentions import find_mentions, liquid_in
 
 _MEMO_SIZE = 512
 _CARRY = INTENT_VERBS["pick"] | {"move", "bring", "carry", "transfer", "get", "take"}
+#: Verbs that say an object goes somewhere without saying where ("move it"), unlike "pick it up".
+_MOVERS = frozenset({"move", "bring", "carry", "transfer", "shift", "slide", "push", "drag", "relocate", "put",
+                     "place", "set"})
 
 
 @dataclass
@@ -98,10 +101,11 @@ class Reader:
             kinds = {q.kind for q in c.quantities}
             if c.intent is None:
                 c.intent = cue_intent(tokens, c)
-                if c.intent is None and any(e.kind == "position" for e in here) and len(here) > 1:
-                    c.intent = "put"  # "this belongs over there"
-                if c.intent is None and here:
-                    ask.append(k)
+                roles = {e.mention.role for e in here}
+                if c.intent is None and "patient" in roles and ("dest" in roles or any(e.kind == "position" for e in here)):
+                    c.intent = "put"  # "this belongs over there", "this goes on that"
+                if c.intent is None and here and _has_content(tokens, c, here):
+                    ask.append(k)  # only the embeddings can tell; a bare list of objects is no step
                 continue
             if c.intent not in ("pour", "swap", "show") and liquid_in(tokens, c) is not None:
                 c.intent = "pour"  # "it could use a splash of milk from the glass": the liquid tells
@@ -109,7 +113,9 @@ class Reader:
             if c.intent == "pick" and any(e.kind == "position" for e in here):
                 c.intent = "put"  # "take it there"
             verb = tokens[c.verb].text if c.verb is not None else ""
-            if c.intent in ("lift", "put", "pick") and "length" in kinds:
+            if c.intent in ("lift", "put", "pick") and "angle" in kinds:
+                c.intent = "turn"  # "give it a quarter turn"
+            elif c.intent in ("lift", "put", "pick") and "length" in kinds:
                 c.intent = "move"
             elif c.intent == "lift":
                 c.intent = "pick"
@@ -118,8 +124,8 @@ class Reader:
             if c.intent in ("pick", "put") and verb in _CARRY | {"put", "place", "set"}:
                 has_dest = any(e.mention.role in ("dest",) for e in here)
                 c.intent = "put" if has_dest else ("pick" if c.intent == "pick" or verb in _CARRY else "put")
-            if c.intent == "put" and verb == "move" and not any(e.mention.role == "dest" for e in here):
-                c.intent = "move" if any(tokens[i].text in DIRECTIONS for i in range(c.first, c.last + 1)) else c.intent
+            if c.intent in ("put", "pick") and lemma(verb) in _MOVERS and not any(e.mention.role == "dest" for e in here):
+                c.intent = None  # "please move it": where to comes from another clause, or nothing is to be done
         if ask and self._intents is not None:
             found = self._intents.classify([_masked(tokens, clauses[k], entries) for k in ask])
             for k, intent in zip(ask, found):
@@ -130,3 +136,10 @@ def _masked(tokens: list[Token], clause: Clause, entries: list[Entry]) -> str:
     """The clause's words with each named target replaced by its category ("the mug ..." -> "the cup ...")."""
     named = {e.mention.index: e.category for e in entries if e.mention.form == "noun" and e.kind == "object"}
     return " ".join(named.get(i, tokens[i].raw) for i in range(clause.first, clause.last + 1))
+
+
+def _has_content(tokens: list[Token], clause: Clause, entries: list[Entry]) -> bool:
+    """Whether a clause says more than its noun phrases ("the pear and the banana," says nothing to do)."""
+    inside = {i for e in entries for i in range(e.mention.first, e.mention.index + 1)}
+    return any(i not in inside and tokens[i].text not in FUNCTION_WORDS | DEST_PREPS | SOURCE_PREPS | WITH_PREPS
+               for i in range(clause.first, clause.last + 1))
