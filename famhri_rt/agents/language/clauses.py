@@ -25,6 +25,8 @@ from .quantities import Quantity, find_quantities
 
 _BOUNDARY = (",", ".", ";", "!", "?", ":")
 _VERB_OF = {w: intent for intent, ws in INTENT_VERBS.items() for w in ws}
+#: Words whose "'s" is folded off: "this one's", "that's" (the copula is kept as ``Token.clitic``).
+_CLITIC_HOSTS = frozenset({"one", "this", "that", "here", "there", "where", "what"})
 _LOOKING = frozenset({"look", "have", "take", "see", "inspect", "view", "glance"})
 _SUBJECTS = frozenset({"i", "you", "we", "i'd", "i'll", "could", "can", "would", "please", "let's", "maybe"})
 
@@ -37,6 +39,7 @@ class Token:
     raw: str
     text: str
     boundary: bool
+    clitic: str = ""  # "'s" of "this one's", "that's" (folded off ``text``)
 
 
 @dataclass
@@ -60,7 +63,10 @@ def tokenize(raw_words: list[str]) -> list[Token]:
     for i, raw in enumerate(raw_words):
         r = raw.strip()
         text = clean_word(r).lower().replace("\u2019", "'")
-        out.append(Token(i, raw, text, r.endswith(_BOUNDARY) and len(r) > 1))
+        clitic = ""
+        if text.endswith("'s") and text[:-2] in _CLITIC_HOSTS:
+            text, clitic = text[:-2], "'s"
+        out.append(Token(i, raw, text, r.endswith(_BOUNDARY) and len(r) > 1, clitic))
     return out
 
 
@@ -87,10 +93,15 @@ def verb_intent(tokens: list[Token], i: int) -> str | None:
     nxt = [tokens[j].text for j in range(i + 1, min(i + 4, len(tokens)))]
     if w in _LOOKING and ("at" in nxt or "look" in nxt or w in ("see", "inspect", "view")):
         return "show"  # "look at", "have a look at", "let me see"
+    prev = tokens[i - 1].text if i > 0 else ""
+    if w == "look" and prev not in ("would", "could", "might", "will", "'d", "does", "do") and \
+            not (nxt and nxt[0] in ("better", "good", "nice", "great", "like", "lovely", "fine")):
+        return "show"  # "I want look", "let me look"
     base = lemma(w)
     if base is None:
         return None
-    prev = tokens[i - 1].text if i > 0 else ""
+    if base == "place" and prev in ("change", "switch", "swap", "trade", "exchange", "swapping", "changing"):
+        return "swap"  # "change place of this and that"
     if prev in ("the", "a", "this", "that", "my", "your") and base in ("hold", "set", "place", "spot", "turn", "hand"):
         return None  # a noun: "the place", "a turn"
     return _VERB_OF[base]

@@ -72,7 +72,7 @@ def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
         if m.form == "noun":
             assert m.category is not None
             last_named = last_by_role[m.role] = m.category
-            if m.det in INDEFINITES and m.count == 1 and m.role == "patient" and clauses[m.clause].intent is None:
+            if m.det in INDEFINITES and m.count == 1 and m.role == "patient" and clauses[m.clause].intent in (None, "eat"):
                 pending_indefinite = len(entries)  # "I want some fruit": a demonstrative may name it later
                 entries.append(Entry(m, m.category, m.noun, "object"))
                 continue
@@ -97,10 +97,12 @@ def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
             entries.extend(Entry(m, category, None, "object") for _ in range(m.count))
         else:  # anaphor
             ante = _patients_before(entries, clauses, m.clause) or _earlier_in_clause(entries, m)
+            if not ante and m.det == "they":
+                continue  # "what they were": no object of the command
             if not ante:
                 entries.extend(Entry(m, "stuff", None, "object") for _ in range(1 if m.det == "it" else m.count))
                 continue
-            if m.det != "them":
+            if m.det not in ("them", "they"):
                 ante = ante[:1]
             entries.extend(Entry(m, entries[r].category, None, "object", r) for r in ante)
     return entries
@@ -108,9 +110,13 @@ def resolve(mentions: list[Mention], clauses: list[Clause]) -> list[Entry]:
 
 def _earlier_in_clause(entries: list[Entry], m: Mention) -> list[int]:
     """"pick up the kiwi and slide it ...": the object named before "it" in its own clause."""
-    here = [i for i, e in enumerate(entries) if e.mention.clause == m.clause and e.kind == "object"
-            and e.mention.index < m.index and e.mention.role in ("patient", "source")]
-    return [entries[here[-1]].same_as if entries[here[-1]].same_as is not None else here[-1]] if here else []
+    for roles in (("patient",), ("source",)):
+        here = [i for i, e in enumerate(entries) if e.mention.clause == m.clause and e.kind == "object"
+                and e.mention.index < m.index and e.mention.role in roles]
+        roots = list(dict.fromkeys(entries[i].same_as if entries[i].same_as is not None else i for i in here))
+        if roots:
+            return roots if m.det in ("them", "they") else roots[-1:]  # "the mug and the glass ... if they traded"
+    return []
 
 
 def _repeat(entries: list[Entry], m: Mention) -> int | None:
@@ -119,8 +125,8 @@ def _repeat(entries: list[Entry], m: Mention) -> int | None:
     if m.same:
         same_cat = [i for i in roots if entries[i].category == m.category]
         return same_cat[-1] if same_cat else None
-    if m.det not in (None, "the", "my", "your"):
-        return None
+    if m.det not in (None, "the", "my", "your") or m.numbered:
+        return None  # "plate one ... plate two" are two plates
     by_noun = [i for i in roots if _same_noun(entries[i].noun, m.noun) and entries[i].category == m.category]
     if len(by_noun) == 1:
         return by_noun[0]

@@ -3,7 +3,7 @@
 Cues first, in this order: an angle ("a quarter turn") is a ``turn``; a length
 is a ``move``; a liquid ("some cream from the cup on it") is a ``pour``; "in
 the wrong places" / "mixed up" is a ``swap``; a question "where is ...", "which
-one is ..." is a ``show``. Otherwise the clause's unit
+one is ...", "what is that" is a ``show``. Otherwise the clause's unit
 embedding ``e`` is compared with the prototype sentences ``p_ik`` of each
 intent ``i`` (:data:`PROTOTYPES`), score ``s_i = max_k e . p_ik``; the intent is
 ``argmax s_i`` when that score is at least :data:`MIN_SCORE`, and ``none`` (no
@@ -52,7 +52,7 @@ def cue_intent(tokens: list[Token], clause: Clause) -> str | None:
     words = {tokens[i].text for i in range(clause.first, clause.last + 1)}
     if words & LIQUIDS:
         return "pour"
-    if tokens[clause.first].text in ("where", "where's", "which"):
+    if tokens[clause.first].text in ("where", "where's", "which", "what"):
         return "show"
     if words & SWAP_CUES and words & {"place", "places", "spot", "spots", "positions", "up", "around", "order"}:
         return "swap"

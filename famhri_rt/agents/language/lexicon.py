@@ -50,6 +50,13 @@ NON_TARGETS = frozenset("robot arm gripper hand hands fingers me you i we us som
                         "bit way time moment something anything everything degrees degree dessert snack lunch dinner "
                         "breakfast meal food treat day".split())
 
+#: Amounts of a liquid ("a splash from this one"): with a source they make a pour.
+POUR_AMOUNTS = frozenset("splash drop dash glug drizzle spot dollop drip trickle bit".split())
+
+#: Words after a copula that judge a situation, not point at an object ("that is done", "that would be nice").
+EVALUATIVE = frozenset("done finished over fine ok okay enough great nice good lovely perfect amazing wonderful "
+                       "brilliant fantastic kind".split())
+
 #: Nouns of amount before "of" ("a piece of fruit", "a couple of cups"): never the head of a mention.
 QUANTIFIERS = frozenset("piece pieces bit bits slice slices kind sort type couple pair lot lots drop splash dash "
                         "spoonful bunch".split())
@@ -64,9 +71,9 @@ FIRST_CLAUSE_WORDS = frozenset({"once", "when", "after"})
 DEMONSTRATIVES = frozenset({"this", "that", "these", "those"})
 PLURAL_DEMONSTRATIVES = frozenset({"these", "those"})
 #: Pronouns that refer back to a target named earlier.
-ANAPHORS = frozenset({"it", "them", "its"})
+ANAPHORS = frozenset({"it", "them", "they", "its"})
 #: Deictic places.
-DEICTIC_PLACES = frozenset({"here", "there"})
+DEICTIC_PLACES = frozenset({"here", "there", "yonder"})
 
 DETERMINERS = frozenset("the a an some any this that these those my your our his her their both each every another "
                         "other same which one two three".split())
@@ -84,15 +91,17 @@ WITH_PREPS = frozenset({"with", "using", "via"})
 
 #: Verbs (and verb phrases by their first word) of each intent; particles follow in PARTICLES.
 INTENT_VERBS: dict[str, frozenset[str]] = {
-    "pick": frozenset("pick grab take get grasp hold fetch collect seize catch retrieve hand pass give".split()),
+    "pick": frozenset("pick grab take get grasp hold fetch collect seize catch retrieve hand pass give acquire obtain "
+                      "snatch nab scoop clasp clutch gimme".split()),
     "put": frozenset("put place set drop lay move bring transfer stack leave position deposit relocate "
-                     "serve carry land park slide shift push nudge drag rest plonk pop arrange".split()),
-    "pour": frozenset("pour sprinkle drizzle tip empty spill splash dribble drip".split()),
+                     "serve carry land park slide shift push nudge drag rest plonk pop arrange sit stand plant plop "
+                     "pile settle perch zoom scoot shove budge inch swing draw reposition dump".split()),
+    "pour": frozenset("pour sprinkle drizzle tip empty spill splash dribble drip trickle".split()),
     "swap": frozenset("swap switch exchange trade interchange reverse".split()),
     "show": frozenset("show point indicate locate find highlight hover identify touch inspect".split()),
     "lift": frozenset("lift raise elevate lower".split()),
     "turn": frozenset("turn rotate twist spin revolve".split()),
-    "eat": frozenset("eat have taste try snack dine use".split()),
+    "eat": frozenset("eat have taste try snack dine use tuck devour munch".split()),
 }
 
 #: Words that look like verbs but carry no action of their own (the clause's intent comes from elsewhere).
@@ -101,7 +110,7 @@ LIGHT_VERBS = frozenset("want wanna would like love need think guess feel am is 
                         "help make go looks look seems".split())
 
 #: Phrases that mean a swap without a swap verb ("the fruits are in the wrong places").
-SWAP_CUES = frozenset({"wrong", "mixed", "swapped", "switched", "around", "backwards"})
+SWAP_CUES = frozenset({"wrong", "mixed", "swapped", "switched", "around", "backwards", "change", "trade"})
 
 #: Clause boundaries: words that start a new step.
 SEQUENCE_WORDS = frozenset({"then", "afterwards", "after", "next", "finally", "also", "lastly"})
@@ -113,7 +122,7 @@ DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "down": (-1, 0, 0), "downward": (-1, 0, 0), "downwards": (-1, 0, 0), "lower": (-1, 0, 0),
     "right": (0, 1, 0), "rightward": (0, 1, 0), "rightwards": (0, 1, 0),
     "left": (0, -1, 0), "leftward": (0, -1, 0), "leftwards": (0, -1, 0),
-    "forward": (0, 0, 1), "forwards": (0, 0, 1), "ahead": (0, 0, 1), "away": (0, 0, 1), "further": (0, 0, 1),
+    "forward": (0, 0, 1), "forwards": (0, 0, 1), "ahead": (0, 0, 1), "away": (0, 0, 1),
     "back": (0, 0, -1), "backward": (0, 0, -1), "backwards": (0, 0, -1), "closer": (0, 0, -1),
 }
 

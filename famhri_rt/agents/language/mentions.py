@@ -23,13 +23,15 @@ from dataclasses import dataclass
 from .clauses import Clause, Token
 from .grounding import Grounder, is_plural
 from .lexicon import (ABSTRACT_VERBS, ANAPHORS, COMPOUNDS, COUNT_WORDS, DEICTIC_PLACES, DEMONSTRATIVES, DEST_PREPS, DETERMINERS, DIRECTIONS,
-                      FUNCTION_WORDS, INDEFINITES, INTENT_VERBS, LIGHT_VERBS, LIQUIDS, OTHER_CUES, PLACE_NOUNS, PLURAL_DEMONSTRATIVES, SAME_CUES,
+                      EVALUATIVE, FUNCTION_WORDS, INDEFINITES, INTENT_VERBS, LIGHT_VERBS, LIQUIDS, OTHER_CUES, PLACE_NOUNS, PLURAL_DEMONSTRATIVES, SAME_CUES,
                       QUANTIFIERS, SOURCE_PREPS, TABLE_NOUNS, WITH_PREPS)
 
 _BE = frozenset({"is", "are", "was", "were", "would", "will", "could", "should", "might", "must", "seems", "looks",
                  "'s", "has", "had", "does"})
 _COPULA = frozenset({"is", "was", "'s", "seems", "looks", "feels"})
 _MODALS = frozenset({"would", "will", "could", "should", "might", "must", "may"})
+_NUMBER_NAMES = frozenset({"one", "two", "three", "four", "1", "2", "3", "4", "a", "b"})
+_GREETINGS = frozenset({"hey", "hi", "hello", "oh"})
 _THINK = frozenset({"think", "thinks", "guess", "say", "believe", "know", "sure", "so", "such", "feel", "hope", "mean"})
 _SUBJECT_AFTER = frozenset({"this", "the", "it", "i", "you", "he", "she", "we", "they", "a", "one", "my", "there"})
 _PREPS = DEST_PREPS | SOURCE_PREPS | WITH_PREPS
@@ -53,6 +55,7 @@ class Mention:
     same: bool = False
     count: int = 1
     prep: str | None = None
+    numbered: bool = False  # "plate one", "cup 2": a name by number, never a repeat
 
     @property
     def role(self) -> str:
@@ -124,13 +127,18 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             plural = is_plural(w)
             noun = f"{tokens[i - 1].text} {w}" if compound else w
             m = Mention("noun", i, first, k, cats[i], noun, det, other, same,
-                        count or (2 if plural and det not in INDEFINITES else 1), prep)
+                        count or (2 if plural and det not in INDEFINITES else 1), prep,
+                        numbered=nxt in _NUMBER_NAMES or nxt.isdigit())
             out.append(m)
+        elif w in ("other", "another") and (nxt in ("", "please", "thanks", "and", "then") or t.boundary) \
+                and cats[i + 1 if i + 1 < n else i] is None and "than" not in (prev_word(tokens, i), prev_word(tokens, i - 1)):
+            first, det, _, same, _, prep = _phrase(tokens, i, floor)
+            out.append(Mention("one", i, first, k, None, None, det or w, True, same, 1, prep))  # "on the other"
         elif w == "one" and i > floor and tokens[i - 1].text not in ("no",) and nxt != "of" and cats[i + 1 if i + 1 < n else i] is None:
             first, det, other, same, _, prep = _phrase(tokens, i, floor)
             if det == "which" or (det is None and not other and not same and first == i):
                 continue  # a number: "one plate" is a noun phrase, "one more" is not a target
-            if first > floor and tokens[first - 1].text in _BE | {"am", "are"} and not other:
+            if first > floor and tokens[first - 1].text in _BE | {"am", "are"} and not other and det in (None, "the"):
                 continue  # a predicate: "this is the one" names no second object
             out.append(Mention("one", i, first, k, None, None, det, other, same, 1, prep))
         elif w in DEMONSTRATIVES and not _determines(tokens, cats, i):
@@ -141,6 +149,8 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
                 continue  # "after that", "like this": no object
             if prev in ABSTRACT_VERBS:
                 continue  # "sort that out": the situation, no object
+            if _judges_situation(tokens, i):
+                continue  # "when that is done", "wouldn't that be nice"
             count = COUNT_WORDS.get(nxt, 2 if w in PLURAL_DEMONSTRATIVES else 1)
             first, _, other, same, _, prep = _phrase(tokens, i, floor)
             out.append(Mention("pronoun", i, first, k, None, None, w, other, same, count, prep))
@@ -158,8 +168,8 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             _, _, _, _, _, prep = _phrase(tokens, i, floor)
             out.append(Mention("anaphor", i, i, k, None, None, w, False, False, 2 if w == "them" else 1, prep))
         elif w in DEICTIC_PLACES:
-            if w == "there" and nxt in _BE | {"are", "'re"}:
-                continue  # existential: "there is a cup"
+            if w == "there" and (nxt in _BE | {"are", "'re"} or prev_word(tokens, i) in _GREETINGS):
+                continue  # existential ("there is a cup") or a greeting ("hey there")
             if out and out[-1].form in ("noun", "pronoun", "one") and out[-1].role == "dest" and \
                     all(tokens[j].text in ("over", "right", "just") for j in range(out[-1].index + 1, i)) and i - out[-1].index <= 2:
                 continue  # it locates the destination: "onto the plate over there"
@@ -198,3 +208,19 @@ def _after_verb(tokens: list[Token], clause: Clause, i: int) -> bool:
 def liquid_in(tokens: list[Token], clause: Clause) -> int | None:
     """Index of a liquid word ("cream", "milk") in ``clause``, or ``None``."""
     return next((i for i in range(clause.first, clause.last + 1) if tokens[i].text in LIQUIDS), None)
+
+
+def prev_word(tokens: list[Token], i: int) -> str:
+    """The folded word before token ``i`` ("" at the start)."""
+    return tokens[i - 1].text if i > 0 else ""
+
+
+def _judges_situation(tokens: list[Token], i: int) -> bool:
+    """Whether the demonstrative at ``i`` is the subject of a judgement ("that is done", "that would be nice")."""
+    after = ([tokens[i].clitic] if tokens[i].clitic else []) + [t.text for t in tokens[i + 1:i + 5]]
+    if not after or after[0] not in _BE | _MODALS | {"be", "'s"}:
+        return False
+    rest = after[1:]
+    if rest and rest[0] in ("be", "been", "not"):
+        rest = rest[1:]
+    return bool(rest) and rest[0] in EVALUATIVE

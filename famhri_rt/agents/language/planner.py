@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from ..contracts import PlanRequest, Referred
-from .clauses import Clause, Token
+from .clauses import Clause, Token, lemma
 from .lexicon import CLOCKWISE, COUNTER_CLOCKWISE, DIRECTIONS, FIRST_CLAUSE_WORDS
 from .mentions import Mention, _phrase
 from .reading import Reading
@@ -41,6 +41,8 @@ from .reading import Reading
 Step = dict[str, Any]
 
 _VERB_DIRECTIONS = frozenset({"lift", "raise", "elevate"})
+#: Verbs whose "up"/"down" is a particle, not a direction ("pick up", "put down", "set down").
+_PARTICLE_VERBS = frozenset({"pick", "scoop", "put", "set", "sit", "lay", "grab", "take", "hold", "snatch"})
 
 
 @dataclass
@@ -112,13 +114,16 @@ def _pairs(request: PlanRequest, args: list[_Arg], carried: list[int]) -> list[t
 
 
 def _in_order(clauses: list[Clause], tokens: list[Token]) -> list[Clause]:
-    """The clauses in the order of their steps: one opened by "once", "when" or "after" goes before the one it follows."""
+    """The clauses in the order of their steps: one opened by "once", "when" or "after" goes before the one it
+    follows, and a put goes before a pour said first (the pour needs the fruit on its plate)."""
     out = list(clauses)
     for k in range(1, len(out)):
         first = out[k].first
         after_that = first + 1 < len(tokens) and tokens[first + 1].text == "that"
         if tokens[first].text in FIRST_CLAUSE_WORDS and not after_that:
             out[k - 1], out[k] = out[k], out[k - 1]
+        elif out[k - 1].intent == "pour" and out[k].intent in ("put", "eat"):
+            out[k - 1], out[k] = out[k], out[k - 1]  # the cream goes on once the fruit is on the plate
     return out
 
 
@@ -140,6 +145,9 @@ def _pour_roles(request: PlanRequest, args: list[_Arg], carried: list[int], s: _
 
 def _receptacles_as_destinations(request: PlanRequest, args: list[_Arg], intent: str, more: bool) -> list[_Arg]:
     """Eating "off the plate" or "using" it, and "I will use the plate": a receptacle is where the food goes."""
+    if intent == "eat":  # "tuck into that one": what is eaten is no destination unless it is a receptacle
+        args = [_Arg(x.root, "patient", x.kind, x.category) if x.kind == "object" and x.role == "dest"
+                and not _receptacle(request, x.root) else x for x in args]
     has_dest = any(x.role in ("dest", "with") for x in args)
     if has_dest and intent != "eat":
         return args
@@ -167,15 +175,28 @@ def _offset(tokens: list[Token], clause: Clause, previous: Clause | None = None)
     length = next((q.value for q in clause.quantities if q.kind == "length"), None)
     if length is None:
         return None
-    words = [tokens[i].text for i in range(clause.first, clause.last + 1)]
+    words = _direction_words(tokens, clause)
     if previous is not None and not any(w in DIRECTIONS for w in words):
-        words += [tokens[i].text for i in range(previous.first, previous.last + 1)]
+        words += _direction_words(tokens, previous)
     dirs = [DIRECTIONS[w] for w in words if w in DIRECTIONS and w not in _VERB_DIRECTIONS]
     dirs = dirs or [DIRECTIONS[w] for w in words if w in _VERB_DIRECTIONS] or [(1.0, 0.0, 0.0)]
     axis = [sum(d[k] for d in dirs) for k in range(3)]
     norm = sum(a * a for a in axis) ** 0.5 or 1.0
     up, right, forward = (round(length * a / norm, 4) + 0.0 for a in axis)
     return {"up": up, "right": right, "forward": forward}
+
+
+def _direction_words(tokens: list[Token], clause: Clause) -> list[str]:
+    """The clause's words, with a verb's particle dropped ("pick up") and "towards me" read as back."""
+    out = []
+    for i in range(clause.first, clause.last + 1):
+        w, prev = tokens[i].text, tokens[i - 1].text if i > 0 else ""
+        if w in ("up", "down") and lemma(prev) in _PARTICLE_VERBS:
+            continue
+        if w in ("me", "you") and prev in ("towards", "toward", "to"):
+            w = "back" if w == "me" else "forward"
+        out.append(w)
+    return out
 
 
 def _degrees(tokens: list[Token], clause: Clause) -> float:
@@ -201,7 +222,8 @@ def compile_plan(request: PlanRequest, reading: Reading) -> list[Step]:
         if intent is None:
             s.pending += [x.root for x in args if x.kind == "object" and (x.role in ("patient", "source") or (
                 x.role == "with" and not _receptacle(request, x.root)))]  # "I'd go with that"
-            s.pending_dests += [x for x in args if x.role == "dest" or (x.role == "with" and _receptacle(request, x.root))]
+            s.pending_dests += [_Arg(x.root, "dest", x.kind, x.category) for x in args if x.role == "dest" or (
+                x.role in ("with", "source") and _receptacle(request, x.root))]
             continue
         carried, s.pending = s.pending, []
         if intent in ("put", "eat"):
@@ -215,13 +237,24 @@ def compile_plan(request: PlanRequest, reading: Reading) -> list[Step]:
                 s.pending, s.waiting_intent = carried + objects, intent
                 continue
             for obj, dest in pairs:
-                if obj != dest:
+                if obj == dest:
+                    continue
+                if _flag(request, obj, "pourable") and not _receptacle(request, dest) and _flag(request, dest, "graspable"):
+                    _grasp(s, request, obj)  # "dump this one all over it": a cup onto a fruit is a pour
+                    s.steps.append({"action": "pour", "target": _target(request, dest)})
+                else:
                     _release_at(s, request, obj, dest)
         elif intent == "pick":
             pick = (carried + objects + [x.root for x in args if x.kind == "object"])[:1]
             if pick:
                 _grasp(s, request, pick[0])
         elif intent == "pour":
+            food = [x.root for x in args if x.kind == "object" and x.role == "patient"
+                    and not _flag(request, x.root, "pourable") and not _receptacle(request, x.root)]
+            plate = next((x.root for x in args if x.role in ("dest", "with") and _receptacle(request, x.root)), None)
+            if food and plate is not None:  # "that one on the plate with cream from the mug over it": put, then pour
+                _release_at(s, request, food[0], plate)
+                args = [x for x in args if x.root != plate]
             source, dest = _pour_roles(request, args, carried, s)
             if source is None or dest is None:
                 continue

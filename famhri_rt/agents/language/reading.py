@@ -26,7 +26,7 @@ from .coreference import Entry, resolve
 from .embedder import Embedder
 from .grounding import Grounder
 from .intents import IntentClassifier, cue_intent
-from .lexicon import DEST_PREPS, DIRECTIONS, FUNCTION_WORDS, INTENT_VERBS, SOURCE_PREPS, WITH_PREPS
+from .lexicon import DEST_PREPS, DIRECTIONS, FUNCTION_WORDS, INTENT_VERBS, POUR_AMOUNTS, SOURCE_PREPS, WITH_PREPS
 from .mentions import find_mentions, liquid_in
 
 _MEMO_SIZE = 512
@@ -101,14 +101,21 @@ class Reader:
             kinds = {q.kind for q in c.quantities}
             if c.intent is None:
                 c.intent = cue_intent(tokens, c)
-                roles = {e.mention.role for e in here}
+                if c.intent is None and any(tokens[i].text in POUR_AMOUNTS for i in range(c.first, c.last + 1)) \
+                        and any(e.mention.role == "source" for e in here):
+                    c.intent = "pour"
+                patients = {e.same_as if e.same_as is not None else id(e) for e in here if e.mention.role == "patient"}
+                roles = {e.mention.role for e in here
+                         if e.mention.role != "dest" or e.same_as is None or e.same_as not in patients}
                 if c.intent is None and "patient" in roles and ("dest" in roles or any(e.kind == "position" for e in here)):
                     c.intent = "put"  # "this belongs over there", "this goes on that"
                 if c.intent is None and here and _has_content(tokens, c, here):
                     ask.append(k)  # only the embeddings can tell; a bare list of objects is no step
                 continue
-            if c.intent not in ("pour", "swap", "show") and liquid_in(tokens, c) is not None:
-                c.intent = "pour"  # "it could use a splash of milk from the glass": the liquid tells
+            amounts = any(tokens[i].text in POUR_AMOUNTS for i in range(c.first, c.last + 1))
+            from_source = any(e.mention.role == "source" for e in here)
+            if c.intent not in ("pour", "swap", "show") and (liquid_in(tokens, c) is not None or (amounts and from_source)):
+                c.intent = "pour"  # "a splash of milk from the glass", "give it a splash from this one"
                 continue
             if c.intent == "pick" and any(e.kind == "position" for e in here):
                 c.intent = "put"  # "take it there"
