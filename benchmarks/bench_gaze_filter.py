@@ -17,8 +17,12 @@ It also prints the median time of filter + decision
 (:func:`famhri_rt.fusion.conflict.resolve`, method ``full``) for N = 1..30 (on
 stderr with ``--json``, so stdout stays one JSON document).
 
-The gaze generator (all in this file)
--------------------------------------
+The gaze generator
+------------------
+The gaze model (patterns, eye movements, tracker error; the constants named below) is the
+library's, shared with the synthetic user of the simulation: ``famhri_rt.sim.user.gaze_patterns``,
+``.saccades`` and ``.gaze_noise``. This file keeps the scenes, the camera, the word windows and the
+cells, and runs the model on the fisheye image (plane units px, ``PlaneScale(per_cm=f/d, per_rad=f)``).
 Scene (table frame, cm; x right, y away from the user, z up):
 * S1: nine pawns (base 3 cm, height 5 cm) on a 3 x 3 grid, 15 cm apart; all nine
   are candidates ("pick the pawn ...").
@@ -136,8 +140,11 @@ import cv2
 import numpy as np
 
 from famhri_rt.fusion import Candidate, FusionParams, method_names, resolve, run_method
+from famhri_rt.sim.user.gaze_noise import NOISE_MODELS, NoiseModel, PlaneScale, tracker_error
+from famhri_rt.sim.user.gaze_patterns import PATTERNS, SearchPath, TableObject, far_point, look_point, plan, \
+    search_path
+from famhri_rt.sim.user.saccades import sample
 
-PATTERNS = ("G1", "G2", "G3", "G4")
 RATES = (10.0, 30.0, 90.0)
 F_PX_PER_RAD = 704.0 / np.deg2rad(55.0)
 CENTRE_PX = 703.5
@@ -150,23 +157,14 @@ PAPER = {
     "no_optics": ([0.96, 0.94, 0.91, 0.98], [0.98, 0.97, 0.79, 0.93]),
     "full": ([0.96, 0.94, 0.91, 0.98], [0.98, 0.97, 0.95, 0.93]),
 }
-NOISE = {
-    "paper": {"bias_mean": 1.45, "bias_sd": 0.40, "white": 0.35},
-    "jitter": {"bias_mean": 0.0, "bias_sd": 0.0, "white": 1.26},
-    "ring": {"bias_mean": 0.0, "bias_sd": 0.0, "white": 0.0, "ring": (1.58, 0.62)},
-}
+#: Error models by name (``--noise``): :data:`famhri_rt.sim.user.gaze_noise.NOISE_MODELS`.
+NOISE = NOISE_MODELS
+#: Word windows (s).
+WORD_S = (0.2, 0.6)
 
 
 # --------------------------------------------------------------------------- scene
-@dataclass
-class Obj:
-    """An object on the table: category, centre (x, y) cm, radius cm, height cm, shape."""
-
-    category: str
-    xy: np.ndarray
-    radius: float
-    height: float
-    sphere: bool = False
+Obj = TableObject
 
 
 def layout_s1() -> list[Obj]:
@@ -250,337 +248,10 @@ def to_candidate(i: int, obj: Obj, cam: Camera) -> Candidate:
     return Candidate(id=f"{obj.category}_{i}", box=box, mask=hull)
 
 
-def look_point(obj: Obj, rng: np.random.Generator) -> np.ndarray:
-    """Where on the object a fixation lands (world cm)."""
-    frac = 0.35 if obj.category == "plate" else 0.30
-    r = obj.radius * frac * np.sqrt(rng.uniform())
-    b = rng.uniform(0, 2 * np.pi)
-    z = obj.height if obj.category == "plate" else obj.height * (0.5 + rng.uniform(-0.25, 0.25))
-    return np.array([obj.xy[0] + r * np.cos(b), obj.xy[1] + r * np.sin(b), z])
-
-
 # --------------------------------------------------------------------------- gaze process
-#: Scanning sweeps: step amplitude (cm on the table) and the pause (intersaccadic fixation, s)
-#: between two steps; lateral scatter (sd, cm) of the intermediate landing points.
-SCAN_STEP_CM = (5.0, 15.0)
-SCAN_PAUSE_S = (0.06, 0.15)
-SCAN_LATERAL_CM = 2.0
-#: Smooth sweeps: constant gaze speed on the table (cm/s) when the sweep keeps its own pace.
-SMOOTH_SPEED_CM_S = (40.0, 120.0)
-#: The far end of a sweep: a table point this far from the target (cm), or another object at
-#: least ``FAR_OBJECT_MIN_CM`` away.
-FAR_TABLE_CM = (20.0, 45.0)
-FAR_OBJECT_MIN_CM = 15.0
-FAR_ALIKE, FAR_OBJECT = 0.5, 0.25
-#: Word windows (s).
-WORD_S = (0.2, 0.6)
-#: When the pattern switches, as a fraction of the window T: G2 arrival, G3 departure, G4 arrival.
-G2_ARRIVAL = (0.25, 0.60)
-G3_DEPARTURE = (0.40, 0.75)
-G4_ARRIVAL = (0.65, 0.95)
-#: G4, the search over a look-alike before the arrival (see the module docstring): the sweep onto
-#: the look-alike starts at U(0, 0.1) T (``G4_START``: the window opens as the sweep starts) from
-#: beyond it, within 45 degrees of the direction target -> look-alike (``G4_BEYOND_DEG``), v x its
-#: duration away (v ~ U(40, 120) cm/s, ``SMOOTH_SPEED_CM_S``; at least ``G4_COME_MIN_CM`` within the
-#: table); the search step off the look-alike towards the target, U(5, 15) cm (``SCAN_STEP_CM``)
-#: but at most 0.4 of the way (``G4_STEP_MAX_SHARE``), leaves at U(0.2, 0.45) T (``G4_LEAVE``);
-#: scan pauses are fitted to the time within 40-150 ms (``G4_PAUSE_S``: a pause never holds three
-#: samples at 10 Hz).
-G4_START = (0.0, 0.10)
-G4_BEYOND_DEG = 45.0
-G4_COME_MIN_CM = 10.0
-G4_LEAVE = (0.20, 0.45)
-G4_STEP_MAX_SHARE = 0.4
-G4_PAUSE_S = (0.04, 0.15)
-#: G4, the arrival: the overshoot of the saccade to the target along its direction (cm), the landing
-#: scatter (sd, cm) and the drift on after it in the same direction (cm/s): no corrective saccade,
-#: the gaze does not settle.
-G4_OVERSHOOT_CM = (-0.5, 2.5)
-G4_LANDING_SD_CM = 0.5
-G4_DRIFT_CM_S = (0.0, 15.0)
-
-
-@dataclass
-class Leg:
-    """A piece of the gaze path: a fixation at ``p0`` or a movement ``p0 -> p1`` over [t0, t1] (s, px)."""
-
-    kind: str  # "fix", "sac" (minimum jerk) or "lin" (constant speed)
-    t0: float
-    t1: float
-    p0: np.ndarray
-    p1: np.ndarray | None = None
-
-
-def saccade_duration(p0: np.ndarray, p1: np.ndarray) -> float:
-    """Main sequence: 21 ms + 2.2 ms per degree of amplitude (s)."""
-    amp_deg = np.rad2deg(float(np.linalg.norm(p1 - p0)) / F_PX_PER_RAD)
-    return (21.0 + 2.2 * amp_deg) / 1000.0
-
-
-def far_point(rng: np.random.Generator, objs: list[Obj], target: int, cands: list[int], cam: Camera
-              ) -> np.ndarray:
-    """The far end of a sweep (px): half of the time a look-alike (another candidate of the target's
-    category), a quarter another object (S1 has no other kind: another pawn), a quarter a table point
-    20-45 cm from the target (inside the 110 x 70 cm table)."""
-    far_enough = [i for i, o in enumerate(objs)
-                  if i != target and np.linalg.norm(o.xy - objs[target].xy) >= FAR_OBJECT_MIN_CM]
-    alike = [i for i in far_enough if i in cands]
-    other = [i for i in far_enough if i not in cands] or alike
-    u = rng.uniform()
-    pool = alike if u < FAR_ALIKE else other if u < FAR_ALIKE + FAR_OBJECT else []
-    if pool:
-        return cam.project(look_point(objs[pool[rng.integers(len(pool))]], rng))[0]
-    for _ in range(100):
-        ang = rng.uniform(0, 2 * np.pi)
-        xy = objs[target].xy + rng.uniform(*FAR_TABLE_CM) * np.array([np.cos(ang), np.sin(ang)])
-        if abs(xy[0]) <= 55 and abs(xy[1]) <= 35:
-            break
-    return cam.project(np.array([xy[0], xy[1], 0.0]))[0]
-
-
-@dataclass
-class SearchPath:
-    """The look-alike a G4 sweep passes over: the point looked at on it (px), the unit direction (px)
-    from it towards where the sweep comes from, and the room (cm on the table) in that direction."""
-
-    alike: np.ndarray
-    away: np.ndarray
-    room_cm: float
-
-
-def table_room(xy: np.ndarray, direction: np.ndarray, half: tuple[float, float] = (55.0, 35.0)) -> float:
-    """Distance (cm) from xy along the unit ``direction`` to the edge of the 110 x 70 cm table."""
-    out = []
-    for c, dc, h in zip(xy, direction, half):
-        if abs(dc) > 1e-12:
-            out.append(((h if dc > 0 else -h) - c) / dc)
-    return max(0.0, min(out)) if out else float("inf")
-
-
-def search_path(rng: np.random.Generator, objs: list[Obj], target: int, cands: list[int], cam: Camera
-                ) -> SearchPath:
-    """The look-alike a G4 sweep passes over: another candidate, at least ``FAR_OBJECT_MIN_CM`` from
-    the target when there is one, looked at as in a fixation; and the side the sweep comes from: a
-    direction within 45 degrees of target -> look-alike (``G4_BEYOND_DEG``), the first of up to 20
-    draws with 15 cm of table beyond the look-alike, else the draw with the most. The direction is
-    carried into the image at the look-alike; lengths, as in every sweep here, use the image scale
-    at the target."""
-    others = [i for i in cands if i != target]
-    far = [i for i in others if np.linalg.norm(objs[i].xy - objs[target].xy) >= FAR_OBJECT_MIN_CM]
-    pool = far or others
-    alike = objs[pool[rng.integers(len(pool))]]
-    away = (alike.xy - objs[target].xy) / max(float(np.linalg.norm(alike.xy - objs[target].xy)), 1e-9)
-    best = (-1.0, away)
-    for _ in range(20):
-        ang = np.deg2rad(rng.uniform(-G4_BEYOND_DEG, G4_BEYOND_DEG))
-        w = np.array([[np.cos(ang), -np.sin(ang)], [np.sin(ang), np.cos(ang)]]) @ away
-        room = table_room(alike.xy, w)
-        if room > best[0]:
-            best = (room, w)
-        if room >= 15.0:
-            break
-    room, w = best
-    look = look_point(alike, rng)
-    a_px = cam.project(look)[0]
-    w_px = cam.project(look + np.array([w[0], w[1], 0.0]))[0] - a_px
-    return SearchPath(a_px, w_px / max(float(np.linalg.norm(w_px)), 1e-9), room)
-
-
-def scan_points(rng, a: np.ndarray, b: np.ndarray, k: float, n: int) -> list[np.ndarray]:
-    """Landing points of an n-step scanning sweep from a to b (px): a, n - 1 table points along the
-    way (lateral scatter 2 cm), b."""
-    dist = float(np.linalg.norm(b - a))
-    normal = np.array([-(b - a)[1], (b - a)[0]]) / max(dist, 1e-9)
-    mids = [a + (i / n) * (b - a) + rng.normal(0.0, SCAN_LATERAL_CM * k) * normal for i in range(1, n)]
-    return [a, *mids, b]
-
-
-def scan_steps(rng, a: np.ndarray, b: np.ndarray, k: float) -> int:
-    """Number of steps of a scanning sweep: the path in steps of U(5, 15) cm."""
-    return max(1, int(np.ceil(float(np.linalg.norm(b - a)) / (rng.uniform(*SCAN_STEP_CM) * k))))
-
-
-def scan_legs(pts: list[np.ndarray], t0: float, pauses: np.ndarray) -> tuple[list[Leg], float]:
-    """Saccades between consecutive points from t0, with ``pauses[i]`` after the i-th one (px, s)."""
-    legs: list[Leg] = []
-    t = t0
-    for i in range(len(pts) - 1):
-        d = saccade_duration(pts[i], pts[i + 1])
-        legs.append(Leg("sac", t, t + d, pts[i], pts[i + 1]))
-        t += d
-        if i < len(pts) - 2:
-            legs.append(Leg("fix", t, t + pauses[i], pts[i + 1]))
-            t += pauses[i]
-    return legs, t
-
-
-def sweep_to(rng, a: np.ndarray, b: np.ndarray, t_arrive: float, k: float, smooth: bool) -> list[Leg]:
-    """A sweep from a that reaches b at ``t_arrive``, at its own pace (G2); before it the gaze is on a."""
-    if smooth:
-        dur = float(np.linalg.norm(b - a)) / (rng.uniform(*SMOOTH_SPEED_CM_S) * k)
-        return [Leg("fix", -10.0, t_arrive - dur, a), Leg("lin", t_arrive - dur, t_arrive, a, b)]
-    pts = scan_points(rng, a, b, k, scan_steps(rng, a, b, k))
-    pauses = rng.uniform(*SCAN_PAUSE_S, len(pts))
-    legs, t_end = scan_legs(pts, 0.0, pauses)
-    shift = t_arrive - t_end
-    for leg in legs:
-        leg.t0, leg.t1 = leg.t0 + shift, leg.t1 + shift
-    return [Leg("fix", -10.0, legs[0].t0, a), *legs]
-
-
-def sweep_from(rng, a: np.ndarray, b: np.ndarray, t_leave: float, k: float, smooth: bool) -> list[Leg]:
-    """A sweep that leaves a at ``t_leave`` towards b, at its own pace, then rests on b (G3)."""
-    if smooth:
-        dur = float(np.linalg.norm(b - a)) / (rng.uniform(*SMOOTH_SPEED_CM_S) * k)
-        return [Leg("lin", t_leave, t_leave + dur, a, b), Leg("fix", t_leave + dur, 10.0, b)]
-    pts = scan_points(rng, a, b, k, scan_steps(rng, a, b, k))
-    legs, t_end = scan_legs(pts, t_leave, rng.uniform(*SCAN_PAUSE_S, len(pts)))
-    return [*legs, Leg("fix", t_end, 10.0, b)]
-
-
-def sweep_through(rng, a: np.ndarray, b: np.ndarray, t_start: float, t_arrive: float, k: float,
-                  smooth: bool) -> list[Leg]:
-    """A G4 search sweep from a onto b that fills [t_start, t_arrive] (s; points px). Gliding: the
-    constant speed that fills it, at most 120 cm/s (``SMOOTH_SPEED_CM_S``; faster, it starts
-    earlier), ending on b at t_arrive. Scanning: the number of steps (>= 2 cm each) that fills the
-    time best with pauses of a drawn U(60, 150) ms, each step followed by a pause (the last one on
-    b, until t_arrive); the pauses are then stretched or shrunk to fill it, kept within
-    ``G4_PAUSE_S`` (40-150 ms): time left over the gaze stays on a, and a span too short starts
-    the sweep earlier. Before the sweep the gaze is on a."""
-    dist = float(np.linalg.norm(b - a))
-    if smooth:
-        t_start = min(t_start, t_arrive - dist / (SMOOTH_SPEED_CM_S[1] * k))
-        return [Leg("fix", -10.0, t_start, a), Leg("lin", t_start, t_arrive, a, b)]
-    span = t_arrive - t_start
-    pause = rng.uniform(*SCAN_PAUSE_S)
-    best = None
-    for n in range(1, max(1, int(dist / k // 2.0)) + 1):
-        sac = n * saccade_duration(a, a + (b - a) / n)
-        miss = abs(sac + n * pause - span)
-        if best is None or miss < best[1]:
-            best = (n, miss, sac)
-    n, _, sac = best
-    pts = scan_points(rng, a, b, k, n)
-    jit = rng.uniform(0.7, 1.3, n)
-    pauses = np.clip(jit / jit.sum() * (span - sac), *G4_PAUSE_S)
-    legs, t_end = scan_legs(pts, 0.0, pauses[:-1])
-    legs.append(Leg("fix", t_end, t_end + pauses[-1], b))
-    shift = t_arrive - (t_end + pauses[-1])
-    for leg in legs:
-        leg.t0, leg.t1 = leg.t0 + shift, leg.t1 + shift
-    return [Leg("fix", -10.0, legs[0].t0, a), *legs]
-
-
-def arrive_legs(rng, a: np.ndarray, goal: np.ndarray, t0: float, gain: tuple[float, float],
-                corrective: bool) -> tuple[list[Leg], np.ndarray]:
-    """A primary saccade from a towards goal starting at t0 (gain N(mean, sd), scatter 4 % of the
-    amplitude), plus a corrective saccade after 100-200 ms when the landing error exceeds 1 deg.
-    Returns legs (the last one a fixation to +10 s) and the final landing point."""
-    amp = goal - a
-    land = a + amp * rng.normal(*gain) + rng.normal(0.0, 0.04 * np.linalg.norm(amp), 2)
-    d = saccade_duration(a, land)
-    legs = [Leg("sac", t0, t0 + d, a, land)]
-    t = t0 + d
-    if corrective and np.linalg.norm(land - goal) > np.deg2rad(1.0) * F_PX_PER_RAD:
-        lat = rng.uniform(0.10, 0.20)
-        legs.append(Leg("fix", t, t + lat, land))
-        t += lat
-        fin = goal + rng.normal(0.0, 0.02 * np.linalg.norm(amp), 2)
-        d2 = saccade_duration(land, fin)
-        legs.append(Leg("sac", t, t + d2, land, fin))
-        t += d2
-        land = fin
-    legs.append(Leg("fix", t, 10.0, land))
-    return legs, land
-
-
-def plan(rng, pattern: str, T: float, tgt: np.ndarray, far: np.ndarray | SearchPath, k: float, smooth: bool
-         ) -> tuple[list[Leg], tuple[float, np.ndarray] | None, float | None]:
-    """Gaze legs of one pattern over the window [0, T); ``far`` is the sweep's far end (px), for G4
-    the search path. G4 also returns (t_arrival, drift px/s); last, the time of the pattern's switch
-    (arrival at or departure from the target), None for G1."""
-    if pattern == "G1":
-        return [Leg("fix", -10.0, 10.0, tgt)], None, None
-    if pattern == "G2":
-        t_a = rng.uniform(*G2_ARRIVAL) * T
-        sweep = sweep_to(rng, far, tgt, t_a, k, smooth)
-        if smooth:
-            return sweep + [Leg("fix", t_a, 10.0, tgt)], None, t_a
-        last = sweep[-1]  # the last step becomes a primary saccade with undershoot (+ corrective)
-        arr, _ = arrive_legs(rng, last.p0, tgt, last.t0, (0.93, 0.05), corrective=True)
-        return sweep[:-1] + arr, None, arr[0].t1
-    if pattern == "G3":
-        t_l = rng.uniform(*G3_DEPARTURE) * T
-        return [Leg("fix", -10.0, t_l, tgt)] + sweep_from(rng, tgt, far, t_l, k, smooth), None, t_l + 0.02
-    return g4_legs(rng, T, tgt, far, k, smooth)
-
-
-def g4_legs(rng, T: float, tgt: np.ndarray, search: SearchPath, k: float, smooth: bool
-            ) -> tuple[list[Leg], tuple[float, np.ndarray], float]:
-    """G4 over the window [0, T) (s; points px), built back from the arrival: the final saccade
-    lands on the target at U(0.65, 0.95) T overshooting along its direction, no corrective saccade,
-    then the drift on; it leaves from P, one search step (U(5, 15) cm, at most 0.4 of the way,
-    lateral scatter 2 cm) from the look-alike towards the target; the step onto P (and a scan's
-    pause there) fills the time from U(0.2, 0.45) T; before it the sweep onto the look-alike (and
-    a scan's pause on it) from U(0, 0.1) T, from e = v x its duration beyond it (v ~ U(40, 120)
-    cm/s; e at least 10 cm, but never beyond the table's edge). Returns the legs, (t_arrival,
-    drift px/s) and t_arrival."""
-    t_a = rng.uniform(*G4_ARRIVAL) * T
-    way = tgt - search.alike
-    way_cm = float(np.linalg.norm(way)) / k
-    along = way / max(way_cm * k, 1e-9)
-    step_cm = min(rng.uniform(*SCAN_STEP_CM), G4_STEP_MAX_SHARE * way_cm)
-    lateral = rng.normal(0.0, SCAN_LATERAL_CM * k) * np.array([-along[1], along[0]])
-    p = search.alike + step_cm * k * along + lateral
-    direction = (tgt - p) / max(float(np.linalg.norm(tgt - p)), 1e-9)
-    land = tgt + direction * rng.uniform(*G4_OVERSHOOT_CM) * k + rng.normal(0.0, G4_LANDING_SD_CM * k, 2)
-    drift = direction * rng.uniform(*G4_DRIFT_CM_S) * k
-    t_f = t_a - saccade_duration(p, land)
-    step = sweep_through(rng, search.alike, p, rng.uniform(*G4_LEAVE) * T, t_f, k, smooth)[1:]
-    t_go = step[0].t0
-    t_s = rng.uniform(*G4_START) * T
-    e_cm = min(max(rng.uniform(*SMOOTH_SPEED_CM_S) * (t_go - t_s), G4_COME_MIN_CM), search.room_cm)
-    come = sweep_through(rng, search.alike + search.away * e_cm * k, search.alike, t_s, t_go, k, smooth)
-    final = [Leg("sac", t_f, t_a, p, land), Leg("fix", t_a, 10.0, land)]
-    return come + step + final, (t_a, drift), t_a
-
-
-def fixational_noise(rng, times: np.ndarray, k: float) -> np.ndarray:
-    """Drift (diffusion 0.01 cm^2/s) + microsaccades (1.5/s, median 0.3 deg) at ``times`` (px)."""
-    if times.size == 0:
-        return np.zeros((0, 2))
-    t0 = times[0] - 0.3
-    dt = np.diff(np.concatenate([[t0], times]))
-    drift = np.cumsum(rng.normal(0.0, np.sqrt(2 * 0.01 * dt)[:, None] * k, (times.size, 2)), axis=0)
-    n_ms = rng.poisson(1.5 * (times[-1] - t0))
-    ms_t = rng.uniform(t0, times[-1], n_ms)
-    amp = np.deg2rad(rng.lognormal(np.log(0.3), 0.5, n_ms)) * F_PX_PER_RAD
-    ang = rng.uniform(0, 2 * np.pi, n_ms)
-    steps = np.stack([amp * np.cos(ang), amp * np.sin(ang)], axis=1)
-    ms = np.array([steps[ms_t <= t].sum(axis=0) for t in times]) if n_ms else np.zeros((times.size, 2))
-    return drift + ms
-
-
-def sample(rng, legs: list[Leg], times: np.ndarray, k: float, tail) -> np.ndarray:
-    """Noise-free eye position (plus fixational movements) at the sample times (px)."""
-    out = np.zeros((times.size, 2))
-    for leg in legs:
-        sel = (times >= leg.t0) & (times < leg.t1)
-        if not sel.any():
-            continue
-        t = times[sel]
-        if leg.kind == "fix":
-            out[sel] = leg.p0 + fixational_noise(rng, t, k)
-        else:
-            s = (t - leg.t0) / (leg.t1 - leg.t0)
-            if leg.kind == "sac":
-                s = 10 * s**3 - 15 * s**4 + 6 * s**5
-            out[sel] = leg.p0 + s[:, None] * (leg.p1 - leg.p0)
-    if tail is not None:
-        t_arr, drift = tail
-        after = times > t_arr
-        out[after] += (times[after] - t_arr)[:, None] * drift
-    return out
+# The gaze model (patterns, eye movements, tracker error) is the library's, shared with the synthetic
+# user: famhri_rt.sim.user.gaze_patterns / .saccades / .gaze_noise. Here it runs on the fisheye image:
+# plane units are px, PlaneScale(per_cm=f/d at the point looked at, per_rad=f).
 
 
 @dataclass
@@ -596,7 +267,7 @@ class Trial:
     k: float
 
 
-def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, noise: dict,
+def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, noise: NoiseModel,
                sweep: str) -> Trial:
     """Draw one trial of a cell (scene "S1" or "S234"; sweep "saccadic", "smooth" or "mixed")."""
     smooth = sweep == "smooth" or (sweep == "mixed" and rng.uniform() < 0.5)
@@ -608,6 +279,7 @@ def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, 
     cand_objs = [i for i, o in enumerate(objs) if o.category == cat]
     look = look_point(objs[target_obj], rng)
     k = cam.scale(look)
+    sc = PlaneScale(per_cm=k, per_rad=F_PX_PER_RAD)
     tgt = cam.project(look)[0]
     if pattern == "G4":
         far: np.ndarray | SearchPath = search_path(rng, objs, target_obj, cand_objs, cam)
@@ -620,24 +292,17 @@ def make_trial(rng: np.random.Generator, scene: str, pattern: str, short: bool, 
         times = times[times < T]
         if (times.size <= 3) != short or times.size < 1:
             continue
-        legs, tail, t_switch = plan(rng, pattern, T, tgt, far, k, smooth)
+        legs, tail, t_switch = plan(rng, pattern, T, tgt, far, sc, smooth)
         if t_switch is None or (times.min() < t_switch <= times.max()):
             break
-    eye = sample(rng, legs, times, k, tail)
-    mag = abs(rng.normal(noise["bias_mean"], noise["bias_sd"])) if noise["bias_mean"] else 0.0
-    ang = rng.uniform(0, 2 * np.pi)
-    bias = mag * np.array([np.cos(ang), np.sin(ang)]) * k
-    gaze = eye + bias + rng.normal(0.0, noise["white"] * k, eye.shape)
-    if "ring" in noise:  # per-sample error of magnitude N(mean, sd) cm in a random direction
-        mag = np.abs(rng.normal(*noise["ring"], eye.shape[0])) * k
-        ang = rng.uniform(0, 2 * np.pi, eye.shape[0])
-        gaze = gaze + np.stack([mag * np.cos(ang), mag * np.sin(ang)], axis=1)
+    eye = sample(rng, legs, times, sc, tail)
+    gaze = tracker_error(rng, eye, k, noise)
     cands = [to_candidate(i, objs[i], cam) for i in cand_objs]
     return Trial(gaze, cands, cand_objs.index(target_obj), F_PX_PER_RAD / dist, rate, tgt, k)
 
 
 # --------------------------------------------------------------------------- evaluation
-def run_cells(trials: int, seed: int, noise: dict, sweep: str, params: FusionParams,
+def run_cells(trials: int, seed: int, noise: NoiseModel, sweep: str, params: FusionParams,
               scenes: tuple[str, ...]) -> tuple[dict, dict, list[float]]:
     """Correct rates and answer rates per method and cell; also fixation errors (cm) of G1 samples."""
     methods = method_names()

@@ -74,7 +74,11 @@ class Judge:
             return predicates.swapped(w, a, b, self.start[a], self.start[b])
         if e.kind == "held":
             return predicates.held_and_lifted(w, e.objects[0])
-        return predicates.tcp_at(w, tuple(np.asarray(e.point, dtype=float)))  # type: ignore[arg-type]
+        if e.kind == "tcp_at":
+            if e.point is not None:
+                return predicates.tcp_at(w, tuple(np.asarray(e.point, dtype=float)))  # type: ignore[arg-type]
+            return bool(e.objects) and (predicates.tcp_above(w, e.objects[0]) or predicates.held_and_lifted(w, e.objects[0]))
+        raise ValueError(f"the judge does not know the effect kind {e.kind!r}")
 
     def judge(self, effects: list[Effect], completed: bool = True) -> list[Verdict]:
         """A verdict per effect; ``completed`` says whether the run reached its end (see :meth:`holds`)."""

@@ -42,6 +42,9 @@ REST_SPIN = 0.1
 PLACE_TOL = 0.02
 SWAP_TOL = 0.02
 TCP_TOL = 0.01
+#: "Hovering above": horizontal distance to the object's centre at most this (m), and this high above it (m).
+HOVER_XY_TOL = 0.03
+HOVER_MIN = 0.05
 POUR_LEFT_MIN = 0.5
 POUR_ON_MIN = 0.7
 POUR_RADIUS = 0.05
@@ -128,6 +131,13 @@ def swapped(world: World, a: str, b: str, place_a: np.ndarray | None = None, pla
 def tcp_at(world: World, p: tuple[float, float, float], tol: float = TCP_TOL) -> bool:
     """TCP within ``tol`` (3D) of ``p``."""
     return bool(np.linalg.norm(world.tcp_pose()[0] - np.asarray(p)) <= tol)
+
+
+def tcp_above(world: World, object_id: str, tol_xy: float = HOVER_XY_TOL) -> bool:
+    """TCP within ``tol_xy`` (m) of the object's centre horizontally and ``HOVER_MIN`` above it ("show me X")."""
+    p = world.tcp_pose()[0]
+    c = world.object_pose(object_id)[0]
+    return bool(np.hypot(p[0] - c[0], p[1] - c[1]) <= tol_xy and p[2] > c[2] + HOVER_MIN)
 
 
 @dataclass(frozen=True)

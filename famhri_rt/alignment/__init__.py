@@ -5,8 +5,9 @@ RGB + robot-view detections of its category (:class:`Candidate`) ->
 :func:`align` -> :class:`AlignmentResult` (robot-view id, confidence in [0, 1],
 deciding evidence, ``weak`` with a reason). Two witnesses: the paper's box
 votes (:mod:`.box_votes`) and the table-plane homography (:mod:`.plane`),
-combined in :mod:`.combine`. Images only, no camera poses. See
-``docs/alignment.md``.
+combined in :mod:`.combine`. A gazed table point (a position, not an
+object) maps through the local table plane with :func:`map_table_point`
+(:mod:`.table_point`). Images only, no camera poses. See ``docs/alignment.md``.
 """
 
 from famhri_rt.alignment.align import (
@@ -40,6 +41,7 @@ from famhri_rt.alignment.plane import (
     plane_evidence,
 )
 from famhri_rt.alignment.result import AlignmentResult, Evidence
+from famhri_rt.alignment.table_point import TablePointResult, map_table_point
 
 __all__ = [
     "DEFAULT_PASSES",
@@ -64,6 +66,7 @@ __all__ = [
     "Rect",
     "RobotFeatures",
     "SiftBackend",
+    "TablePointResult",
     "Target",
     "align",
     "apply_homography",
@@ -75,6 +78,7 @@ __all__ = [
     "footprint",
     "homography_jacobian",
     "mask_from_polygon",
+    "map_table_point",
     "match_features",
     "merge_windows",
     "plane_evidence",

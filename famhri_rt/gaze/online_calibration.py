@@ -3,8 +3,10 @@
 Each line is a JSON object with ``tracking_timestamp_us`` (device time, us) and
 ``CameraCalibrations``: a list of cameras, each with ``Label`` (``camera-rgb``,
 ``camera-slam-left``, ...), ``Projection`` (``Name`` ``FisheyeRadTanThinPrism``
-with 15 ``Params`` = FISHEYE624) and ``T_Device_Camera`` (``Translation`` in m and
-``UnitQuaternion`` ``[w, [x, y, z]]``), the calibrated extrinsics.
+with 15 ``Params`` = FISHEYE624, or ``Pinhole`` with 4 ``Params`` ``[fx, fy, cx, cy]``
+in the order of :mod:`.pinhole`, pixel centres at integers: the simulated glasses) and
+``T_Device_Camera`` (``Translation`` in m and ``UnitQuaternion`` ``[w, [x, y, z]]``),
+the calibrated extrinsics. Cameras of other models are skipped.
 
 The resolution trap: newer files (``online_calibration_v1_1_0.jsonl``) carry
 ``ImageSizes`` (one ``[w, h]`` per camera, same order), and their RGB camera is
@@ -14,6 +16,11 @@ camera is the full sensor, 2880x2880 (f about 1220 px). Using a 2880 calibration
 each camera (``ImageSizes``, else the Aria sizes by label: RGB 2880x2880,
 SLAM/ET 640x480); :func:`rgb_camera` then returns the RGB camera at the size the
 caller's images have (1408 by default), cropping 32 px and halving when needed.
+A pinhole camera has no Aria default size: it must come with ``ImageSizes`` (else a
+:class:`GazeFormatError`), and :func:`rgb_camera` returns it unchanged when the sizes
+match, or scaled (``f' = s f``, ``c' = s (c + 0.5) - 0.5``) for images of the same
+aspect at another resolution. Its cone limit is just under 90 degrees off axis, so
+only the image bounds decide whether a pixel exists (as :func:`.camera.pinhole_camera`).
 """
 
 from __future__ import annotations
@@ -26,12 +33,16 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .camera import ARIA_RGB_BINNED, ARIA_RGB_FULL, CameraCalibration, aria_rgb_to_binned
+from . import pinhole
+from .camera import ARIA_RGB_BINNED, ARIA_RGB_FULL, CameraCalibration, aria_rgb_to_binned, rescale
 from .errors import CalibrationError, GazeFormatError
 from .se3 import make_pose, quat_to_rot
 
 RGB_LABEL = "camera-rgb"
 _FISHEYE624_NAMES = {"FisheyeRadTanThinPrism", "Fisheye624", "FISHEYE624"}
+_PINHOLE_NAMES = {"Pinhole", "PINHOLE", "pinhole"}
+#: Largest off-axis angle of a pinhole ray: just under 90 degrees (the image bounds decide).
+PINHOLE_MAX_ANGLE_RAD = 0.5 * math.pi - 1e-6
 #: Image sizes by label when a record does not say (Aria Gen1 sensor sizes).
 DEFAULT_SIZES: dict[str, tuple[int, int]] = {RGB_LABEL: ARIA_RGB_FULL}
 DEFAULT_SIZE = (640, 480)
@@ -109,13 +120,23 @@ def _camera(path: str, line: int, i: int, cam: object, size: object) -> CameraCa
             width, height = (int(v) for v in size)  # type: ignore[union-attr]
     except (KeyError, TypeError, ValueError) as exc:
         raise GazeFormatError(path, line, f"{where}: malformed calibration ({type(exc).__name__}: {exc})") from None
-    if name not in _FISHEYE624_NAMES:
+    if name in _FISHEYE624_NAMES:
+        model, n_params, max_angle = "fisheye624", 15, MAX_ANGLE_RAD.get(label, DEFAULT_MAX_ANGLE_RAD)
+    elif name in _PINHOLE_NAMES:
+        model, n_params, max_angle = "pinhole", pinhole.NUM_PARAMS, PINHOLE_MAX_ANGLE_RAD
+        if size is None:
+            raise GazeFormatError(path, line, f"{where}: a Pinhole camera needs 'ImageSizes' (a pinhole has no "
+                                              "default image size)")
+    else:
         return None  # a model this runtime does not project with; the camera is skipped
-    if params.shape != (15,) or trans.shape != (3,) or quat.shape != (4,) or not np.all(np.isfinite(params)):
-        raise GazeFormatError(path, line, f"{where}: expected 15 projection params, a 3-vector and a quaternion")
+    if params.shape != (n_params,) or trans.shape != (3,) or quat.shape != (4,) or not np.all(np.isfinite(params)):
+        raise GazeFormatError(path, line, f"{where}: expected {n_params} {name} projection params, a 3-vector "
+                                          "and a quaternion")
+    if width <= 0 or height <= 0:
+        raise GazeFormatError(path, line, f"{where}: image size {width}x{height} must be positive")
     T = make_pose(quat_to_rot(quat), trans)
-    return CameraCalibration(label=label, model="fisheye624", params=params, width=width, height=height,
-                             T_device_camera=T, max_angle_rad=MAX_ANGLE_RAD.get(label, DEFAULT_MAX_ANGLE_RAD),
+    return CameraCalibration(label=label, model=model, params=params, width=width, height=height,
+                             T_device_camera=T, max_angle_rad=max_angle,
                              serial=str(cam.get("SerialNumber", "")))  # type: ignore[union-attr]
 
 
@@ -135,12 +156,22 @@ def closest_record(records: list[CalibrationRecord], t_us: ArrayLike) -> NDArray
 
 def rgb_camera(record: CalibrationRecord, image_size: tuple[int, int] = ARIA_RGB_BINNED,
                label: str = RGB_LABEL) -> CameraCalibration:
-    """The record's RGB camera for images of ``image_size`` (1408 or 2880 square)."""
+    """The record's RGB camera for images of ``image_size`` (1408 or 2880 square for Aria's fisheye).
+
+    A camera calibrated at ``image_size`` comes back unchanged (no crop, no halving); a pinhole
+    camera of the same aspect is scaled to it; anything else raises :class:`CalibrationError`.
+    """
     cam = record.cameras.get(label)
     if cam is None:
         raise CalibrationError(f"calibration record at {record.t_us} us (line {record.line}) has no {label!r}")
     if tuple(image_size) == cam.size:
         return cam
+    if cam.model == "pinhole":
+        scale = image_size[0] / cam.width
+        if abs(cam.height * scale - image_size[1]) > 1e-6:
+            raise CalibrationError(f"pinhole {label!r} is calibrated at {cam.size}; images of {tuple(image_size)} "
+                                   "have another aspect")
+        return rescale(cam, (int(image_size[0]), int(image_size[1])), scale)
     if tuple(image_size) == ARIA_RGB_BINNED:
         return aria_rgb_to_binned(cam)
     raise CalibrationError(f"{label!r} is calibrated at {cam.size}; cannot serve images of {tuple(image_size)}")

@@ -1,0 +1,169 @@
+"""One interaction, SPEC.md steps 1-9: words and gaze in, the robot acts.
+
+Stages, each timed on the wall clock (ms) and recorded as a :class:`~.outcome.Stage`:
+
+1. ``command``: the command agent gives the targets and their word windows;
+2. ``robot_view``: the robot camera's frame and its detections (all categories);
+   fetching glasses frames is its own ``frames`` stage (a camera's work on a
+   real system, rendering in the simulation), outside the processing time;
+3. for each target without ``same_as``, in order: ``fusion`` (its window's gaze
+   into the glasses frame, the detections of its category, the trajectory
+   filter and rules C1-C3, C2 widening once), ``alignment`` (the object in the
+   robot view, or the table point), and, for an object, ``confirm``: the hand
+   hovers above it and asks; a "no" resolves the target again with the refused
+   detection excluded; under C3 each candidate is asked in turn. Entries of one
+   plural mention get distinct objects;
+4. ``planning``: the planning agent, verified against the robot's current scene
+   (static and kinematic), regenerated on diagnostics;
+5. ``execution``: the executor runs the plan.
+
+The outcome (:class:`~.outcome.InteractionOutcome`) says what was referred,
+the plan, the confirmations, the times, and the first stage that failed with
+a sentence a user understands. Nothing here raises on what the user said or
+did; a missing file or a broken interface does.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from famhri_rt.agents import CommandAgent, PlanningAgent, PlanRequest, request_of
+from famhri_rt.agents.contracts import STUFF, CommandAnalysis
+from famhri_rt.fusion.decision import AskEach, GiveUp, Select
+
+from .cell import ExecutorCell
+from .confirm import Confirmation, confirm
+from .gaze_window import widened, window_gaze
+from .human_choice import HumanChoice, choose
+from .interfaces import Confirmer, Detector, FrameSource
+from .outcome import InteractionOutcome, Stage, TargetReport
+from .recording import Recording
+from .robot_choice import RobotChoice, RobotView, align_object, table_point
+
+
+@dataclass
+class Interaction:
+    """The parts of one interaction: agents, the robot cell, the detector, the confirmer."""
+
+    command_agent: CommandAgent
+    planning_agent: PlanningAgent
+    cell: ExecutorCell
+    detector: Detector
+    confirmer: Confirmer
+    execute: bool = True
+    stages: list[Stage] = field(default_factory=list)
+
+    def _timed(self, name: str, fn: Any, *args: Any, target: int | None = None) -> Any:
+        t0 = time.perf_counter()
+        out = fn(*args)
+        self.stages.append(Stage(name, (time.perf_counter() - t0) * 1e3, target=target))
+        return out
+
+    def _split(self, frame_ms: float, detect_ms: float, target: int) -> None:
+        """Split the last fusion stage: fetching frames (``frames``, a camera's work, not processing) and the
+        detector (``detection``) out of the filter and rules (``fusion``)."""
+        last = self.stages[-1]
+        self.stages[-1] = Stage(last.name, max(0.0, last.ms - frame_ms - detect_ms), target=last.target)
+        self.stages += [Stage("frames", frame_ms, target=target), Stage("detection", detect_ms, target=target)]
+
+    def run(self, rec: Recording, frames: FrameSource) -> InteractionOutcome:
+        """Run the interaction of ``rec`` (see the module docstring)."""
+        self.stages = []
+        out = InteractionOutcome(speech_s=rec.speech_span_s)
+        scene = self.cell.scene()
+        categories = sorted({o.category for o in scene.objects})
+        cmd = self._timed("command", self.command_agent.analyse, request_of(rec.words, categories))
+        out.stages = self.stages
+        if cmd.analysis is None:
+            return out.fail("command", f"I did not understand the command ({cmd.error})")
+        out.analysis = cmd.analysis
+        if not cmd.analysis.distinct():
+            return out.fail("command", "I did not hear anything for me to act on")
+        frame = self.cell.frame()
+        dets = self._timed("robot_view", self.detector.detect, frame, None, "robot")
+        view = RobotView(frame, dets, scene)
+        taken: dict[int, list[str]] = {}  # plural mention (word index) -> human labels already chosen
+        for i in cmd.analysis.distinct():
+            report = self._target(rec, frames, cmd.analysis, i, view, taken)
+            out.targets.append(report)
+            if report.choice is None:
+                return out.fail(report.stage, report.message)
+        out.referred = [t.choice.referred() for t in out.targets if t.choice is not None]
+        out.plan_scene = self.cell.scene()
+        request = PlanRequest(text=" ".join(w.raw.strip() or w.text for w in rec.words), analysis=cmd.analysis,
+                              referred=out.referred, scene=out.plan_scene)
+        plan = self._timed("planning", self.planning_agent.plan, request)
+        out.plan_outcome = plan
+        if plan.typed is None:
+            codes = ", ".join(f"{d['code']} {d['message']}" for d in plan.diagnostics if d["severity"] == "error")
+            return out.fail("planning", f"no plan passed the checks: {codes or plan.failure}")
+        if not self.execute:
+            return out
+        run = self._timed("execution", self.cell.execute, plan.typed)
+        out.execution = run
+        if not run.completed:
+            return out.fail("execution", "I stopped safely: " + "; ".join(f"{f.code} {f.message}" for f in run.faults))
+        return out
+
+    def _target(self, rec: Recording, frames: FrameSource, analysis: CommandAnalysis, i: int, view: RobotView,
+                taken: dict[int, list[str]]) -> TargetReport:
+        t = analysis.targets[i]
+        report = TargetReport(index=i, word=t.word, category=t.category, kind=t.kind)
+        if t.kind == "position":
+            return self._place(rec, frames, t.index, view, report)
+        rejected = list(taken.get(t.index, []))
+        while True:
+            human: HumanChoice = self._timed("fusion", choose, rec, frames, self.detector, t.index, t.category,
+                                             tuple(rejected), target=i)
+            self._split(human.frame_ms, human.detect_ms, i)
+            report.windows.append(human.window.as_list())
+            report.frames.append(human.window.frame)
+            report.decisions.append(human.decision.to_dict())
+            d = human.decision
+            if isinstance(d, GiveUp):
+                what = "the one you meant" if d.reason == "all_rejected" else f"a {t.category}"
+                return report.failed("fusion", f"I could not find {what}" + (
+                    " among the ones I showed" if d.reason == "all_rejected" else " where you looked"))
+            labels = [d.id] if isinstance(d, Select) else list(d.candidates) if isinstance(d, AskEach) else []
+            for label in labels:
+                choice = self._timed("alignment", align_object, human.window.frame, human.detection(label),
+                                     t.category, view, target=i)
+                if choice.object_id is None:
+                    rejected.append(label)
+                    continue
+                asked: Confirmation = confirm(self.cell, self.confirmer, choice.object_id, t.category)
+                report.confirmations.append(asked)
+                if asked.yes:
+                    taken.setdefault(t.index, []).append(label)
+                    report.choice, report.human_label = choice, label
+                    return report
+                rejected.append(label)
+            if isinstance(d, AskEach) or not labels:
+                return report.failed("confirm", f"I could not tell which {t.category if t.category != STUFF else 'object'} "
+                                     "you meant")
+
+    def _place(self, rec: Recording, frames: FrameSource, word: int, view: RobotView, report: TargetReport) -> TargetReport:
+        t0 = time.perf_counter()
+        first, last = word, word
+        win = window_gaze(rec, frames, first, last)
+        if win.n_samples == 0:
+            first, last = widened(first, last, len(rec.words))
+            win = window_gaze(rec, frames, first, last)
+        self.stages.append(Stage("fusion", (time.perf_counter() - t0) * 1e3, target=report.index))
+        self._split(win.frame_ms, 0.0, report.index)
+        report.windows.append(win.as_list())
+        report.frames.append(win.frame)
+        ok = np.isfinite(win.uv).all(axis=1)
+        if not ok.any():
+            return report.failed("fusion", "I could not see where you looked on the table")
+        uv = np.median(win.uv[ok], axis=0)
+        objects = self.detector.detect(win.frame, None, "human")
+        choice: RobotChoice = self._timed("alignment", table_point, win.frame, uv, view, objects, target=report.index)
+        if choice.table is None:
+            return report.failed("alignment", f"I could not find that place on the table ({choice.reason})")
+        report.choice = choice
+        return report
