@@ -19,6 +19,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "famhri_rt.commands.demo",
     "famhri_rt.commands.lint",
     "famhri_rt.commands.fuse",
+    "famhri_rt.commands.interact",
     "famhri_rt.commands.gaze",
     "famhri_rt.commands.run_plan",
     "famhri_rt.commands.scene",

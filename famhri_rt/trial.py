@@ -178,6 +178,11 @@ def _judge(spec: TrialSpec, outcome: InteractionOutcome, judge: Any, world: Any)
     verdicts = judge.judge(effects, completed=completed) if (completed and effects) else []
     held = bool(verdicts) and all(v.held for v in verdicts)
     success = outcome.failure is None and completed and held and (spec.expect is not None or looks_ok)
+    if outcome.failure is None and not success:
+        outcome.failure_stage = "judge"
+        outcome.failure = ("I acted on something else than you meant" if spec.expect is None and not looks_ok
+                           else "what you asked for did not come out: " +
+                           ", ".join(v.effect.describe() for v in verdicts if not v.held))
     return TrialResult(spec, outcome, success, [v.to_json() for v in verdicts], looks_ok)
 
 

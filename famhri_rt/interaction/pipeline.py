@@ -34,6 +34,7 @@ import numpy as np
 from famhri_rt.agents import CommandAgent, PlanningAgent, PlanRequest, request_of
 from famhri_rt.agents.contracts import STUFF, CommandAnalysis
 from famhri_rt.fusion.decision import AskEach, GiveUp, Select
+from famhri_rt.fusion.weights import exponential_weights, weighted_median
 
 from .cell import ExecutorCell
 from .confirm import Confirmation, confirm
@@ -160,7 +161,8 @@ class Interaction:
         ok = np.isfinite(win.uv).all(axis=1)
         if not ok.any():
             return report.failed("fusion", "I could not see where you looked on the table")
-        uv = np.median(win.uv[ok], axis=0)
+        g = win.uv[ok]
+        uv = weighted_median(g, exponential_weights(len(g)))  # the paper's recency weights, a robust centre
         objects = self.detector.detect(win.frame, None, "human")
         choice: RobotChoice = self._timed("alignment", table_point, win.frame, uv, view, objects, target=report.index)
         if choice.table is None:

@@ -4,7 +4,7 @@
   human-view box and mask against the robot-view detections of its category
   (all detections for ``stuff``), with the robot frame's features computed
   once per frame (:func:`famhri_rt.alignment.robot_features`).
-- A place: the fused gaze point ``uv`` (the median of the window's gaze pixels)
+- A place: the fused gaze point ``uv`` (the recency-weighted geometric median of the window's gaze pixels)
   goes through a table-plane homography fitted around it
   (:func:`famhri_rt.alignment.map_table_point`) to a robot pixel, and through the
   robot camera's calibration onto the table plane: ``(x, y)`` m, base frame
