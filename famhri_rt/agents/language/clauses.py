@@ -138,11 +138,19 @@ def split_clauses(tokens: list[Token]) -> list[Clause]:
         c = Clause(a, b, quantities=[q for q in quantities if a <= q.first <= b])
         for i in range(a, b + 1):
             intent = verb_intent(tokens, i)
-            if intent is not None:
+            if intent is not None and not _instrumental(tokens, i, b):
                 c.intent, c.verb = intent, i
                 break
         clauses.append(c)
     return clauses
+
+
+def _instrumental(tokens: list[Token], i: int, last: int) -> bool:
+    """Whether the verb at ``i`` only brings another ("use this one to pour over it": the pour counts)."""
+    if tokens[i].text not in ("use", "using"):
+        return False
+    return any(tokens[j].text == "to" and j + 1 <= last and verb_intent(tokens, j + 1) is not None
+               for j in range(i + 1, min(i + 5, last)))
 
 
 def quantity_tokens(clauses: list[Clause]) -> set[int]:

@@ -126,6 +126,7 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             first, det, other, same, count, prep = _phrase(tokens, i - 1 if compound else i, floor)
             plural = is_plural(w)
             noun = f"{tokens[i - 1].text} {w}" if compound else w
+            count = count if plural else None  # "both the peach and the mango": "both" counts the pair, not the peach
             m = Mention("noun", i, first, k, cats[i], noun, det, other, same,
                         count or (2 if plural and det not in INDEFINITES else 1), prep,
                         numbered=nxt in _NUMBER_NAMES or nxt.isdigit())
@@ -163,7 +164,7 @@ def find_mentions(tokens: list[Token], clauses: list[Clause], skip: set[int], gr
             if prev in ABSTRACT_VERBS:
                 continue
             expletive = (nxt in _COPULA or (nxt in _MODALS and nxt2 in ("be", "look", "seem"))) and nxt2 not in _PREPS
-            if w == "it" and expletive and prev not in _PREPS and not _after_verb(tokens, clauses[k], i):
+            if w == "it" and expletive and prev not in _PREPS | {"of"} and not _after_verb(tokens, clauses[k], i):
                 continue  # expletive: "it would be better", "it is nice"
             _, _, _, _, _, prep = _phrase(tokens, i, floor)
             out.append(Mention("anaphor", i, i, k, None, None, w, False, False, 2 if w == "them" else 1, prep))
