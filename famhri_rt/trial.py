@@ -220,10 +220,9 @@ def _write_episode(result: TrialResult, out_dir: str | Path, rec: Any, frames: A
             ep.frame(f"frames/human_{frame.t_us}.png", frame)
             detections[f"human_{frame.t_us}"] = [{"id": d.id, "category": d.category, "box": list(d.box)} for d in dets]
             ep.image(f"overlays/target_{t.index}_try{k + 1}.png", overlay(frame, gaze, dets, t.human_label))
-    robot = frames.robot_frame()
-    ep.frame("frames/robot.png", robot)
-    detections["robot"] = [{"id": d.id, "category": d.category, "box": list(d.box)}
-                           for d in detector.detect(robot, None, "robot")]
+    if outcome.robot_frame is not None:  # the frame the objects were aligned in, before the arm moved
+        ep.frame("frames/robot.png", outcome.robot_frame)
+        detections["robot"] = [{"id": d.id, "category": d.category, "box": list(d.box)} for d in outcome.robot_detections]
     ep.json("detections.json", detections)
     ep.jsonl("agents.jsonl", agents.backend.lines())
     plan = outcome.plan_outcome

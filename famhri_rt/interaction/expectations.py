@@ -19,6 +19,7 @@ fails. :func:`parse_expect` raises ``ValueError`` naming what is wrong.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterable
 
 from famhri_rt.dsl.primitives import Offset
@@ -48,6 +49,8 @@ def parse_expect(text: str, known_ids: Iterable[str] | None = None) -> Effect:
         nums = [float(a) for a in args[n_ids:]]
     except ValueError:
         raise ValueError(f"expectation {text!r}: {', '.join(args[n_ids:])} must be numbers") from None
+    if not all(math.isfinite(x) for x in nums):
+        raise ValueError(f"expectation {text!r}: numbers must be finite")
     if kind == "at":
         return Effect("at", ids, point=(nums[0], nums[1]))
     if kind == "moved":

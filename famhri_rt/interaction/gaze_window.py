@@ -13,12 +13,13 @@ fusion thresholds (5 cm of rule C1).
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-from famhri_rt.gaze import CameraCalibration, closest_record, reconstruct_window, rgb_camera
+from famhri_rt.gaze import CameraCalibration, Word, closest_record, reconstruct_window, rgb_camera
 
 from .interfaces import Frame, FrameSource
 from .recording import Recording
@@ -61,6 +62,16 @@ class GazeWindow:
 def widened(first: int, last: int, n_words: int) -> tuple[int, int]:
     """The window one word wider on each side (rule C2), inside the command."""
     return max(0, first - 1), min(n_words - 1, last + 1)
+
+
+def mention_words(words: Sequence[Word], index: int, start_s: float, end_s: float) -> tuple[int, int]:
+    """The words ``[first, last]`` of a mention's window ``[start_s, end_s]`` (s): its own word when the window
+    is that word's (as the agents write it), else the words overlapping the window (an ablation's fixed window)."""
+    w = words[index]
+    if abs(w.start_s - start_s) < 1e-6 and abs(w.end_s - end_s) < 1e-6:
+        return index, index
+    inside = [k for k, x in enumerate(words) if x.start_s < end_s - 1e-6 and x.end_s > start_s + 1e-6]
+    return (inside[0], inside[-1]) if inside else (index, index)
 
 
 def window_gaze(rec: Recording, frames: FrameSource, first: int, last: int) -> GazeWindow:

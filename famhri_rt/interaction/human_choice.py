@@ -60,9 +60,9 @@ def candidates_of(detections: list[Detection]) -> list[Candidate]:
 
 
 def choose(rec: Recording, frames: FrameSource, detector: Detector, word: int, category: str,
-           rejected: tuple[str, ...] = (), params: FusionParams = FusionParams()) -> HumanChoice:
-    """The decision for the target spoken at ``word`` (category as the command agent named it)."""
-    first = last = word
+           rejected: tuple[str, ...] = (), params: FusionParams = FusionParams(), last: int | None = None) -> HumanChoice:
+    """The decision for the target spoken at ``word`` (to ``last`` when given; category as the command agent named it)."""
+    first, last = word, word if last is None else last
     was_widened = False
     frame_ms = detect_ms = 0.0
     while True:

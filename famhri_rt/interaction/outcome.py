@@ -21,7 +21,7 @@ from famhri_rt.executor.executor import ExecutionResult
 from famhri_rt.dsl.scene import Scene
 
 from .confirm import Confirmation
-from .interfaces import Frame
+from .interfaces import Detection, Frame
 from .robot_choice import RobotChoice
 
 #: Stages that count as processing (between the last word and the first motion).
@@ -55,6 +55,7 @@ class TargetReport:
     confirmations: list[Confirmation] = field(default_factory=list)
     choice: RobotChoice | None = None
     human_label: str | None = None
+    widened: bool = False  # rule C2 widened a window of this target
     stage: str = ""
     message: str = ""
 
@@ -67,6 +68,7 @@ class TargetReport:
         """For ``--json`` and the episode."""
         return {"index": self.index, "word": self.word, "category": self.category, "kind": self.kind,
                 "referred": self.choice.referred() if self.choice else None, "human_label": self.human_label,
+                "widened": self.widened,
                 "decisions": self.decisions, "confirmations": [c.to_json() for c in self.confirmations],
                 "gaze": self.windows, **({"failure": self.message} if self.message else {})}
 
@@ -82,6 +84,8 @@ class InteractionOutcome:
     referred: list[Any] = field(default_factory=list)
     plan_outcome: PlanOutcome | None = None
     plan_scene: Scene | None = field(default=None, repr=False)  # the scene the plan was verified against
+    robot_frame: Frame | None = field(default=None, repr=False)  # the robot camera frame the objects were aligned in
+    robot_detections: list[Detection] = field(default_factory=list, repr=False)
     execution: ExecutionResult | None = None
     failure: str | None = None
     failure_stage: str | None = None

@@ -33,12 +33,13 @@ import numpy as np
 
 from famhri_rt.agents import CommandAgent, PlanningAgent, PlanRequest, request_of
 from famhri_rt.agents.contracts import STUFF, CommandAnalysis
+from famhri_rt.fusion import FusionParams
 from famhri_rt.fusion.decision import AskEach, GiveUp, Select
 from famhri_rt.fusion.weights import exponential_weights, weighted_median
 
 from .cell import ExecutorCell
 from .confirm import Confirmation, confirm
-from .gaze_window import widened, window_gaze
+from .gaze_window import mention_words, widened, window_gaze
 from .human_choice import HumanChoice, choose
 from .interfaces import Confirmer, Detector, FrameSource
 from .outcome import InteractionOutcome, Stage, TargetReport
@@ -87,6 +88,7 @@ class Interaction:
         frame = self.cell.frame()
         dets = self._timed("robot_view", self.detector.detect, frame, None, "robot")
         view = RobotView(frame, dets, scene)
+        out.robot_frame, out.robot_detections = frame, dets  # what the objects were aligned in, for the episode
         taken: dict[int, list[str]] = {}  # plural mention (word index) -> human labels already chosen
         for i in cmd.analysis.distinct():
             report = self._target(rec, frames, cmd.analysis, i, view, taken)
@@ -107,7 +109,7 @@ class Interaction:
         run = self._timed("execution", self.cell.execute, plan.typed)
         out.execution = run
         if not run.completed:
-            return out.fail("execution", "I stopped safely: " + "; ".join(f"{f.code} {f.message}" for f in run.faults))
+            return out.fail("execution", "I stopped safely: " + "; ".join(f"{f.code} {f.info.title}" for f in run.faults))
         return out
 
     def _target(self, rec: Recording, frames: FrameSource, analysis: CommandAnalysis, i: int, view: RobotView,
@@ -115,14 +117,16 @@ class Interaction:
         t = analysis.targets[i]
         report = TargetReport(index=i, word=t.word, category=t.category, kind=t.kind)
         if t.kind == "position":
-            return self._place(rec, frames, t.index, view, report)
+            return self._place(rec, frames, mention_words(rec.words, t.index, t.start, t.end), view, report)
         rejected = list(taken.get(t.index, []))
         while True:
-            human: HumanChoice = self._timed("fusion", choose, rec, frames, self.detector, t.index, t.category,
-                                             tuple(rejected), target=i)
+            first, last = mention_words(rec.words, t.index, t.start, t.end)  # the mention's window dt
+            human: HumanChoice = self._timed("fusion", choose, rec, frames, self.detector, first, t.category,
+                                             tuple(rejected), FusionParams(), last, target=i)
             self._split(human.frame_ms, human.detect_ms, i)
             report.windows.append(human.window.as_list())
             report.frames.append(human.window.frame)
+            report.widened |= human.widened
             report.decisions.append(human.decision.to_dict())
             d = human.decision
             if isinstance(d, GiveUp):
@@ -147,13 +151,15 @@ class Interaction:
                 return report.failed("confirm", f"I could not tell which {t.category if t.category != STUFF else 'object'} "
                                      "you meant")
 
-    def _place(self, rec: Recording, frames: FrameSource, word: int, view: RobotView, report: TargetReport) -> TargetReport:
+    def _place(self, rec: Recording, frames: FrameSource, span: tuple[int, int], view: RobotView,
+               report: TargetReport) -> TargetReport:
         t0 = time.perf_counter()
-        first, last = word, word
+        first, last = span
         win = window_gaze(rec, frames, first, last)
         if win.n_samples == 0:
             first, last = widened(first, last, len(rec.words))
             win = window_gaze(rec, frames, first, last)
+            report.widened = True
         self.stages.append(Stage("fusion", (time.perf_counter() - t0) * 1e3, target=report.index))
         self._split(win.frame_ms, 0.0, report.index)
         report.windows.append(win.as_list())
