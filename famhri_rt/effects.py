@@ -38,7 +38,8 @@ class Effect:
 
     ``point`` (m): x, y for ``at``; x, y, z for ``tcp_at``. ``offset`` (m, base
     frame dx, dy, dz) for ``moved``; ``degrees`` for ``turned``. ``step`` is the
-    0-based index of the step that makes the effect.
+    0-based index of the step that makes the effect. ``tol`` (m) widens ``at``
+    for a point the user showed by gaze rather than a plan's exact point.
     """
 
     kind: EffectKind
@@ -47,6 +48,7 @@ class Effect:
     step: int = 0
     offset: tuple[float, float, float] | None = None
     degrees: float | None = None
+    tol: float | None = None  # m: how near ``point`` an ``at`` must rest (None: the judge's own 2 cm)
 
     def describe(self) -> str:
         """``fruit_1 on plate_2``, ``cup_1 poured onto fruit_2``, ..."""

@@ -65,7 +65,8 @@ class Judge:
         if e.kind == "on":
             return predicates.on_plate(w, e.objects[0], e.objects[1])
         if e.kind == "at":
-            return predicates.at_table_position(w, e.objects[0], e.point[:2])  # type: ignore[index]
+            tol = predicates.PLACE_TOL if e.tol is None else e.tol
+            return predicates.at_table_position(w, e.objects[0], e.point[:2], tol)  # type: ignore[index]
         if e.kind == "poured":
             r = predicates.pour_result(w, e.objects[0], e.objects[1])
             return r.left > 0 and r.fraction_on_target >= POUR_ON_TARGET

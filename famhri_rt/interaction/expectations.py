@@ -4,7 +4,7 @@ An expectation is ``KIND:ARGS`` (objects by scene id, numbers in m or degrees):
 
 =================  ======================================  ===============================
 ``on:A,B``         A rests on B                             "put A on B"
-``at:A,X,Y``       A rests at the table point (X, Y)        "put A there"
+``at:A,X,Y``       A rests within 5 cm of (X, Y)            "put A there"
 ``poured:C,T``     C poured onto T                          "... then pour from C on it"
 ``swapped:A,B``    A and B exchanged places                 "swap A and B"
 ``held:A``         A held and lifted                        "pick up A"
@@ -24,6 +24,9 @@ from collections.abc import Iterable
 
 from famhri_rt.dsl.primitives import Offset
 from famhri_rt.effects import Effect
+
+#: How near the looked-at table point a "put it there" must end (m): rule C1's 5 cm.
+AT_GAZE_TOL_M = 0.05
 
 _ARITY = {"on": (2, 0), "at": (1, 2), "poured": (2, 0), "swapped": (2, 0), "held": (1, 0), "tcp_at": (1, 0),
           "moved": (1, 3), "turned": (1, 1)}
@@ -51,8 +54,8 @@ def parse_expect(text: str, known_ids: Iterable[str] | None = None) -> Effect:
         raise ValueError(f"expectation {text!r}: {', '.join(args[n_ids:])} must be numbers") from None
     if not all(math.isfinite(x) for x in nums):
         raise ValueError(f"expectation {text!r}: numbers must be finite")
-    if kind == "at":
-        return Effect("at", ids, point=(nums[0], nums[1]))
+    if kind == "at":  # a point shown by gaze: within the 5 cm of rule C1 (the gaze's 1.6 cm and the placing's)
+        return Effect("at", ids, point=(nums[0], nums[1]), tol=AT_GAZE_TOL_M)
     if kind == "moved":
         return Effect("moved", ids, offset=Offset(up=nums[0], right=nums[1], forward=nums[2]).base_vector())
     if kind == "turned":
