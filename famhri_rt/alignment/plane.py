@@ -120,12 +120,18 @@ def _distrust(H: np.ndarray, n_in: int, n_local: int, query: tuple[float, float]
     w, h = robot_size
     if not np.all(np.isfinite(p)) or not (-0.1 * w <= p[0] <= 1.1 * w and -0.1 * h <= p[1] <= 1.1 * h):
         return "the footprint maps outside the robot image"
-    J = homography_jacobian(H, query)
+    return local_map_problem(H, query, params.max_log_scale, "the object")
+
+
+def local_map_problem(H: np.ndarray, point: tuple[float, float], max_log_scale: float, where: str) -> str:
+    """Why the homography cannot be trusted near ``point`` ("" when it can): it mirrors the image there
+    (``det J <= 0``), or it stretches or shrinks it by more than ``exp(max_log_scale)`` (singular values of J)."""
+    J = homography_jacobian(H, point)
     if not np.all(np.isfinite(J)) or np.linalg.det(J) <= 0.0:
-        return "the plane map mirrors the image at the object"
+        return f"the plane map mirrors the image at {where}"
     sv = np.linalg.svd(J, compute_uv=False)
-    if np.max(np.abs(np.log(np.maximum(sv, 1e-12)))) > params.max_log_scale:
-        return "the plane map is degenerate at the object"
+    if np.max(np.abs(np.log(np.maximum(sv, 1e-12)))) > max_log_scale:
+        return f"the plane map is degenerate at {where}"
     return ""
 
 

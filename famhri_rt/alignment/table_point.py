@@ -49,10 +49,10 @@ import numpy as np
 
 from famhri_rt.alignment.backend import MatcherBackend, SiftBackend
 from famhri_rt.alignment.features import Features, to_gray
-from famhri_rt.alignment.geometry import Box, Rect, apply_homography, box_contains, homography_jacobian, window_around
+from famhri_rt.alignment.geometry import Box, Rect, apply_homography, box_contains, window_around
 from famhri_rt.alignment.matching import Matches
 from famhri_rt.alignment.params import AlignmentParams
-from famhri_rt.alignment.plane import fit_homography
+from famhri_rt.alignment.plane import fit_homography, local_map_problem
 
 __all__ = ["TablePointResult", "map_table_point"]
 
@@ -111,13 +111,7 @@ def _distrust(H: np.ndarray, local: np.ndarray, n_in: int, uv: tuple[float, floa
     w, h = robot_size
     if not np.all(np.isfinite(p)) or not (0.0 <= p[0] <= w and 0.0 <= p[1] <= h):
         return "the point maps outside the robot image"
-    J = homography_jacobian(H, uv)
-    if not np.all(np.isfinite(J)) or np.linalg.det(J) <= 0.0:
-        return "the plane map mirrors the image at the point"
-    sv = np.linalg.svd(J, compute_uv=False)
-    if np.max(np.abs(np.log(np.maximum(sv, 1e-12)))) > params.max_log_scale:
-        return "the plane map is degenerate at the point"
-    return ""
+    return local_map_problem(H, uv, params.max_log_scale, "the point")
 
 
 def _fit(m: Matches, uv: tuple[float, float], robot_size: tuple[int, int], params: AlignmentParams,
