@@ -17,6 +17,7 @@ from famhri_rt.fusion.fixations import Fixation, choose_fixation, find_fixations
 from famhri_rt.fusion.mec import Circle, min_enclosing_circle
 from famhri_rt.fusion.methods import DEFAULT_METHOD, METHODS, method_names, run_method
 from famhri_rt.fusion.params import PAPER_PX_PER_CM, FusionParams
+from famhri_rt.fusion.place_point import PlacePoint, place_point
 from famhri_rt.fusion.result import FilterResult
 from famhri_rt.fusion.trajectory_filter import trajectory_filter
 
@@ -34,6 +35,7 @@ __all__ = [
     "InputError",
     "METHODS",
     "PAPER_PX_PER_CM",
+    "PlacePoint",
     "Select",
     "UnknownMethodError",
     "Widen",
@@ -41,6 +43,7 @@ __all__ = [
     "find_fixations",
     "method_names",
     "min_enclosing_circle",
+    "place_point",
     "resolve",
     "run_method",
     "trajectory_filter",

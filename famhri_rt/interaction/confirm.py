@@ -41,9 +41,10 @@ class Confirmation:
                 "hover_s": round(self.hover_s, 3), **({"problem": self.problem} if self.problem else {})}
 
 
-def confirm(cell: ExecutorCell, confirmer: Confirmer, object_id: str, category: str) -> Confirmation:
-    """Hover above ``object_id`` and ask whether it is the one meant."""
-    question = f"Do you mean this {category if category != 'stuff' else 'one'}?"
+def confirm(cell: ExecutorCell, confirmer: Confirmer, object_id: str, category: str, target: int | None = None,
+            noun: str = "") -> Confirmation:
+    """Hover above ``object_id`` and ask whether it is the one meant for target ``target`` (its ``noun`` as said)."""
+    question = f"Do you mean this {noun or (category if category != 'stuff' else 'one')}?"
     check = analyse(f'{{"steps": [{{"action": "move_to", "target": "{object_id}"}}]}}', cell.scene())
     hover_s, problem = 0.0, ""
     if check.ok and check.plan is not None:
@@ -53,5 +54,5 @@ def confirm(cell: ExecutorCell, confirmer: Confirmer, object_id: str, category: 
             problem = "the hover stopped: " + "; ".join(f.code for f in run.faults)
     else:
         problem = "cannot hover there: " + "; ".join(f"{d.code} {d.message}" for d in check.diagnostics if d.is_error)
-    answer = confirmer.ask(question, object_id, ANSWER_TIMEOUT_S)
+    answer = confirmer.ask(question, object_id, ANSWER_TIMEOUT_S, target)
     return Confirmation(object_id, question, answer, hover_s, problem)

@@ -13,8 +13,9 @@ fusion thresholds (5 cm of rule C1).
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,6 +24,8 @@ from famhri_rt.gaze import CameraCalibration, Word, closest_record, reconstruct_
 
 from .interfaces import Frame, FrameSource
 from .recording import Recording
+
+R = TypeVar("R")
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,25 @@ class GazeWindow:
 def widened(first: int, last: int, n_words: int) -> tuple[int, int]:
     """The window one word wider on each side (rule C2), inside the command."""
     return max(0, first - 1), min(n_words - 1, last + 1)
+
+
+def widen_once(rec: Recording, frames: FrameSource, first: int, last: int,
+               attempt: Callable[[GazeWindow, bool], tuple[R, bool]]) -> tuple[R, GazeWindow, bool, float]:
+    """Rule C2's loop: ``attempt(window, widened)`` on words ``[first, last]`` gives a result and whether it wants
+    more gaze; if so, it runs once more on the window one word wider on each side (:func:`widened`).
+
+    Returns the last result, the window it was made on, whether the window was widened, and the ms spent
+    fetching frames over every try.
+    """
+    was_widened, frame_ms = False, 0.0
+    while True:
+        win = window_gaze(rec, frames, first, last)
+        frame_ms += win.frame_ms
+        result, wants_more = attempt(win, was_widened)
+        if not wants_more or was_widened:
+            return result, win, was_widened, frame_ms
+        first, last = widened(first, last, len(rec.words))
+        was_widened = True
 
 
 def mention_words(words: Sequence[Word], index: int, start_s: float, end_s: float) -> tuple[int, int]:

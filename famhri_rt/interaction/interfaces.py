@@ -63,6 +63,9 @@ class Detector(Protocol):
 class Confirmer(Protocol):
     """Asks the user a yes/no question while the hand hovers above a candidate."""
 
-    def ask(self, question: str, object_id: str | None, timeout_s: float) -> bool | None:
-        """True for yes, False for no, None when no answer came within ``timeout_s`` (counts as no)."""
+    def ask(self, question: str, object_id: str | None, timeout_s: float, target: int | None = None) -> bool | None:
+        """True for yes, False for no, None when no answer came within ``timeout_s`` (counts as no).
+
+        ``target`` is which of the command's targets the question is about (0-based, in order of first mention,
+        targets with ``same_as`` not counted); the question's text names it ("this mango")."""
         ...

@@ -12,7 +12,10 @@ Stages, each timed on the wall clock (ms) and recorded as a :class:`~.outcome.St
    robot view, or the table point), and, for an object, ``confirm``: the hand
    hovers above it and asks; a "no" resolves the target again with the refused
    detection excluded; under C3 each candidate is asked in turn. Entries of one
-   plural mention get distinct objects;
+   plural mention get distinct objects, and an object another target already
+   refers to is passed over (a repeat of one object is ``same_as``, not a
+   second target). A place's ``fusion`` is its looked-at point
+   (:func:`.human_choice.choose_place`);
 4. ``planning``: the planning agent, verified against the robot's current scene
    (static and kinematic), regenerated on diagnostics;
 5. ``execution``: the executor runs the plan.
@@ -29,18 +32,16 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-import numpy as np
 
 from famhri_rt.agents import CommandAgent, PlanningAgent, PlanRequest, request_of
 from famhri_rt.agents.contracts import STUFF, CommandAnalysis
 from famhri_rt.fusion import FusionParams
 from famhri_rt.fusion.decision import AskEach, GiveUp, Select
-from famhri_rt.fusion.weights import exponential_weights, weighted_median
 
 from .cell import ExecutorCell
 from .confirm import Confirmation, confirm
-from .gaze_window import mention_words, widened, window_gaze
-from .human_choice import HumanChoice, choose
+from .gaze_window import mention_words
+from .human_choice import HumanChoice, PlaceChoice, choose, choose_place
 from .interfaces import Confirmer, Detector, FrameSource
 from .outcome import InteractionOutcome, Stage, TargetReport
 from .recording import Recording
@@ -90,8 +91,9 @@ class Interaction:
         view = RobotView(frame, dets, scene)
         out.robot_frame, out.robot_detections = frame, dets  # what the objects were aligned in, for the episode
         taken: dict[int, list[str]] = {}  # plural mention (word index) -> human labels already chosen
-        for i in cmd.analysis.distinct():
-            report = self._target(rec, frames, cmd.analysis, i, view, taken)
+        for k, i in enumerate(cmd.analysis.distinct()):
+            others = {t.choice.object_id for t in out.targets if t.choice is not None and t.choice.object_id}
+            report = self._target(rec, frames, cmd.analysis, i, k, view, taken, others)
             out.targets.append(report)
             if report.choice is None:
                 return out.fail(report.stage, report.message)
@@ -112,8 +114,9 @@ class Interaction:
             return out.fail("execution", "I stopped safely: " + "; ".join(f"{f.code} {f.info.title}" for f in run.faults))
         return out
 
-    def _target(self, rec: Recording, frames: FrameSource, analysis: CommandAnalysis, i: int, view: RobotView,
-                taken: dict[int, list[str]]) -> TargetReport:
+    def _target(self, rec: Recording, frames: FrameSource, analysis: CommandAnalysis, i: int, k: int, view: RobotView,
+                taken: dict[int, list[str]], others: set[str]) -> TargetReport:
+        """Target ``i`` of the analysis, the ``k``-th without ``same_as``; ``others``: objects earlier targets took."""
         t = analysis.targets[i]
         report = TargetReport(index=i, word=t.word, category=t.category, kind=t.kind)
         if t.kind == "position":
@@ -137,10 +140,11 @@ class Interaction:
             for label in labels:
                 choice = self._timed("alignment", align_object, human.window.frame, human.detection(label),
                                      t.category, view, target=i)
-                if choice.object_id is None:
+                if choice.object_id is None or choice.object_id in others:
                     rejected.append(label)
                     continue
-                asked: Confirmation = confirm(self.cell, self.confirmer, choice.object_id, t.category)
+                asked: Confirmation = confirm(self.cell, self.confirmer, choice.object_id, t.category, k,
+                                              t.noun or "")
                 report.confirmations.append(asked)
                 if asked.yes:
                     taken.setdefault(t.index, []).append(label)
@@ -153,24 +157,20 @@ class Interaction:
 
     def _place(self, rec: Recording, frames: FrameSource, span: tuple[int, int], view: RobotView,
                report: TargetReport) -> TargetReport:
-        t0 = time.perf_counter()
         first, last = span
-        win = window_gaze(rec, frames, first, last)
-        if win.n_samples == 0:
-            first, last = widened(first, last, len(rec.words))
-            win = window_gaze(rec, frames, first, last)
-            report.widened = True
-        self.stages.append(Stage("fusion", (time.perf_counter() - t0) * 1e3, target=report.index))
-        self._split(win.frame_ms, 0.0, report.index)
-        report.windows.append(win.as_list())
-        report.frames.append(win.frame)
-        ok = np.isfinite(win.uv).all(axis=1)
-        if not ok.any():
+        place: PlaceChoice = self._timed("fusion", choose_place, rec, frames, self.detector, first, last,
+                                         FusionParams(), target=report.index)
+        self._split(place.frame_ms, place.detect_ms, report.index)
+        report.windows.append(place.window.as_list())
+        report.frames.append(place.window.frame)
+        report.widened |= place.widened
+        if place.point is None:
             return report.failed("fusion", "I could not see where you looked on the table")
-        g = win.uv[ok]
-        uv = weighted_median(g, exponential_weights(len(g)))  # the paper's recency weights, a robust centre
-        objects = self.detector.detect(win.frame, None, "human")
-        choice: RobotChoice = self._timed("alignment", table_point, win.frame, uv, view, objects, target=report.index)
+        p = place.point
+        report.decisions.append({"decision": "place", "uv": [round(float(x), 2) for x in p.uv], "how": p.how,
+                                 "samples": p.samples})
+        choice: RobotChoice = self._timed("alignment", table_point, place.window.frame, p.uv, view, place.detections,
+                                          target=report.index)
         if choice.table is None:
             return report.failed("alignment", f"I could not find that place on the table ({choice.reason})")
         report.choice = choice

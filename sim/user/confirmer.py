@@ -1,7 +1,9 @@
 """The simulation's Confirmer: the synthetic user answers yes/no about the candidate the hand hovers above.
 
-Truth: the answer is yes when the candidate is one of the ``meant`` targets.
-A target is an object id (``"plate_1"``) or a table point ``(x, y)`` or
+Truth: the answer is yes when the candidate is the object meant for the
+target the question is about (``target``, an index into ``meant``, which is
+in the order of the looks), or, for a question about no target in particular,
+one of the ``meant`` targets. A target is an object id (``"plate_1"``) or a table point ``(x, y)`` or
 ``(x, y, z)`` in the robot base frame (m). A question names an object
 (``object_id``) or, with ``object_id=None``, a table position: then the user
 looks at where the hand is. With a ``hover`` callback (returning the TCP
@@ -68,6 +70,7 @@ class SimConfirmer:
         if answer_delay_s < 0.0:
             raise ValueError(f"answer_delay_s must be >= 0, got {answer_delay_s}")
         items = list(meant)
+        self.meant = tuple(m if isinstance(m, str) else tuple(float(c) for c in m) for m in items)
         self.meant_ids = frozenset(m for m in items if isinstance(m, str))
         self.meant_points = tuple(tuple(float(c) for c in m) for m in items if not isinstance(m, str))
         if any(len(p) not in (2, 3) for p in self.meant_points):
@@ -79,9 +82,11 @@ class SimConfirmer:
         self.log: list[Exchange] = []
         self._rng = np.random.default_rng(self.options.seed)
 
-    def honest(self, object_id: str | None) -> bool:
-        """The true answer about ``object_id`` (``None``: the table position under the hand)."""
+    def honest(self, object_id: str | None, target: int | None = None) -> bool:
+        """The true answer about ``object_id`` for target ``target`` (``None``: the table position under the hand)."""
         if object_id is not None:
+            if target is not None and 0 <= target < len(self.meant):
+                return self.meant[target] == object_id
             return object_id in self.meant_ids
         if not self.meant_points:
             return False
@@ -91,9 +96,10 @@ class SimConfirmer:
         tol = self.options.point_tolerance_m
         return any(math.hypot(p[0] - x, p[1] - y) <= tol for p in self.meant_points)
 
-    def ask(self, question: str, object_id: str | None, timeout_s: float) -> bool | None:
-        """Yes/no about ``object_id`` after the simulated delay; ``None`` when no answer comes within ``timeout_s``."""
-        truth = self.honest(object_id)
+    def ask(self, question: str, object_id: str | None, timeout_s: float, target: int | None = None) -> bool | None:
+        """Yes/no about ``object_id`` (for ``target``) after the simulated delay; ``None`` when no answer comes
+        within ``timeout_s``."""
+        truth = self.honest(object_id, target)
         timeout = max(0.0, float(timeout_s))
         if self.options.never_answer or self.answer_delay_s > timeout:
             self._record(Exchange(question, object_id, None, truth, False, timeout))

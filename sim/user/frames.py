@@ -23,7 +23,13 @@ Frames and units:
   at integers: a gaze pixel ``(u, v)`` is the box-convention ``(u + 0.5, v + 0.5)``).
   Anything else raises ``ValueError`` at construction.
 
-Rendering never touches the world's state: each frame copies ``world.data``
+Glasses frames show the world as it was when the user spoke: the source keeps
+a copy of ``world.data`` taken at construction (``at_speech=True``, the
+default), as a real recording's frames show the table of their own time, so
+an arm hovering for a confirmation later never hides what the user looked at.
+Robot frames show the world now.
+
+Rendering never touches the world's state: each frame copies that state
 into a private ``MjData`` (about 20 us), moves the glasses mocap body there,
 recomputes the kinematics and renders it. Frames are cached by (snapped)
 time, least recently used out past ``cache_size``; call :meth:`clear` when
@@ -85,10 +91,11 @@ class _PrivateView:
         self._scratch = dataclasses.replace(world, data=mujoco.MjData(world.model))
         self._renderer: Renderer | None = None
 
-    def sync(self) -> World:
-        """Copy the world's current state into the private data (kinematics recomputed); return the private world."""
+    def sync(self, source: mujoco.MjData | None = None) -> World:
+        """Copy ``source`` (the world's current state by default) into the private data (kinematics recomputed);
+        return the private world."""
         m, d = self.world.model, self._scratch.data
-        mujoco.mj_copyData(d, m, self.world.data)
+        mujoco.mj_copyData(d, m, self.world.data if source is None else source)
         mujoco.mj_kinematics(m, d)
         mujoco.mj_camlight(m, d)
         return self._scratch
@@ -115,10 +122,12 @@ class SimFrameSource:
         camera: the glasses RGB pinhole calibration (``T_device_camera`` used).
         fps: snap query times to frames of this rate (``None``: render at ``t`` itself).
         cache_size: frames kept (least recently used dropped first).
+        at_speech: render the glasses frames from the world's state now, at construction (the user speaks before
+            the interaction runs), rather than from the state at each call.
     """
 
     def __init__(self, world: World, trajectory: Trajectory, camera: CameraCalibration, fps: float | None = None,
-                 cache_size: int = DEFAULT_CACHE_SIZE) -> None:
+                 cache_size: int = DEFAULT_CACHE_SIZE, at_speech: bool = True) -> None:
         check_glasses_camera(camera)
         if len(trajectory) == 0:
             raise ValueError("the trajectory has no pose")
@@ -128,6 +137,10 @@ class SimFrameSource:
         self.cache_size = max(0, int(cache_size))
         self.renders = 0  # frames rendered (cache misses), for tests and diagnostics
         self._view = _PrivateView(world)
+        self._speech: mujoco.MjData | None = None
+        if at_speech:
+            self._speech = mujoco.MjData(world.model)
+            mujoco.mj_copyData(self._speech, world.model, world.data)
         self._cache: OrderedDict[int, Frame] = OrderedDict()
 
     def frame_time(self, t_us: int) -> int:
@@ -152,7 +165,7 @@ class SimFrameSource:
         if hit is not None:
             self._cache.move_to_end(t)
             return hit
-        scratch = self._view.sync()
+        scratch = self._view.sync(self._speech)
         set_glasses_pose(scratch, self.camera_pose(t))
         rgb, seg = self._view.render("glasses")
         self.renders += 1

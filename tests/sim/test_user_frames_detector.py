@@ -6,6 +6,7 @@ glasses stand 0.7 m out at 90 deg from the robot camera over S3 seed 0.
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -91,6 +92,25 @@ def test_frames_are_cached_by_time(rendered) -> None:
     n = source.renders
     assert source.frame_at(0) is frame and source.frame_at(-5_000) is frame  # clamped to the first pose
     assert source.renders == n
+
+
+def test_glasses_frames_show_the_world_as_it_was_when_the_user_spoke() -> None:
+    """Frames rendered after the world changed (the arm hovering, an object moved) still show the table of the
+    speech (``at_speech``, the default); with ``at_speech=False`` they show the world now."""
+    world = build_world("S3", 0)
+    then = SimFrameSource(world, _trajectory(), CAMERA, cache_size=0)
+    live = SimFrameSource(world, _trajectory(), CAMERA, cache_size=0, at_speech=False)
+    try:
+        before = then.frame_at(0)
+        fruit = next(o for o in world.objects if o.startswith("fruit"))
+        x, y, z = world.object_pose(fruit)[0]
+        world.set_object_pose(fruit, (x + 0.12, y - 0.08, z), 0.0)
+        mujoco.mj_forward(world.model, world.data)
+        assert np.array_equal(then.frame_at(0).segmentation, before.segmentation)
+        assert not np.array_equal(live.frame_at(0).segmentation, before.segmentation)
+    finally:
+        then.close()
+        live.close()
 
 
 def test_frame_times_snap_to_the_frame_rate_and_clamp_to_the_trajectory(world: World) -> None:
@@ -201,3 +221,13 @@ def test_table_points_are_confirmed_where_the_hand_hovers() -> None:
     assert SimConfirmer([(0.5, 0.1, 0.0)]).ask("Here?", None, 5.0) is True  # no hover: any meant point
     assert SimConfirmer({"cup_1"}).ask("Here?", None, 5.0) is False
     assert c.questions == 3
+
+
+def test_a_question_about_one_target_is_answered_for_that_target() -> None:
+    """The user means fruit_1 for the first target and fruit_2 for the second: fruit_1 offered for the second
+    target is a no, though the user means it elsewhere."""
+    c = SimConfirmer(["fruit_1", "plate_1", "fruit_2", "plate_2"])
+    assert c.ask("Do you mean this mango?", "fruit_1", 5.0, target=0) is True
+    assert c.ask("Do you mean this peach?", "fruit_1", 5.0, target=2) is False
+    assert c.ask("Do you mean this peach?", "fruit_2", 5.0, target=2) is True
+    assert c.ask("Do you mean this one?", "fruit_1", 5.0) is True  # no target named: any meant object
