@@ -9,6 +9,20 @@ margin), seeded from the previous solution and the ready pose. Findings:
 - FAM402: at the IK solution a part of the arm or hand would be below the table top;
 - FAM403: a ``rotate`` would take the wrist (joint 7) beyond its range;
 - FAM404: the step cannot be turned into motion (e.g. no free spot for a swap).
+
+Two paths, one verdict. ``exact=True`` is the reference: every solve is
+IPOPT's (:class:`~famhri_rt.kinematics.ik.PandaIK`), cold from its seed. The
+default fast path runs the same seed sequence through
+:class:`~famhri_rt.ik.pose_ik.FastPoseIK` (a Gauss-Newton solve of the same
+cost, taken only when certain, else IPOPT for that seed). A pose it accepts
+is a genuine solution of the same problem near the same seed (within about
+1e-5 rad of IPOPT's), so the walk carries on from the same configuration.
+Whenever the fast path would *refuse* a pose (no solution, or none above the
+table), the pose is solved again on the exact path and that decides: every
+refusal, its code, its step and its message come from the exact test.
+
+``solutions`` lists the :class:`~famhri_rt.skills.kinematic_solution.KinematicSolution`
+of the last plan checked, for reuse (``solution_for(segment)``).
 """
 
 from __future__ import annotations
@@ -25,6 +39,7 @@ from famhri_rt.dsl.primitives import Plan, Rotate
 from famhri_rt.dsl.resolve import resolve_step
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import PlanState
+from famhri_rt.ik.pose_ik import FastPoseIK
 from famhri_rt.kinematics.ik import IKResult, PandaIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.robot import READY_Q
@@ -33,6 +48,8 @@ from famhri_rt.safety.limits import PANDA
 from .compile import SkillError, compile_step
 from .config import SkillConfig
 from .free_spot import NoFreeSpot
+from .kinematic_solution import KinematicSolution, solution_for
+from .segment import Segment
 
 FAM401 = register(CodeInfo("FAM401", Severity.ERROR, "a pose of the step is out of reach within the joint limits")).code
 FAM402 = register(CodeInfo("FAM402", Severity.ERROR, "at a pose of the step the arm would reach below the table top")).code
@@ -49,14 +66,15 @@ class ReachabilityCheck:
     name = "kinematics"
     scene_free = False
 
-    def __init__(self, skills: SkillConfig = SkillConfig(), start_q: np.ndarray = READY_Q) -> None:
-        self.skills, self.start_q = skills, np.asarray(start_q, dtype=float)
+    def __init__(self, skills: SkillConfig = SkillConfig(), start_q: np.ndarray = READY_Q, exact: bool = False) -> None:
+        self.skills, self.start_q, self.exact = skills, np.asarray(start_q, dtype=float), exact
         self.ik = PandaIK()
+        self.fast = None if exact else FastPoseIK(exact=self.ik)
         self.kin = PandaKinematics()
         self.poser = CapsulePoser(self.kin, panda_proxies())
         self._above = np.array([n not in _ON_TABLE for n in self.poser.names])
         self._link7 = self.kin.frame_id("panda_link7")
-        self.solutions: list[tuple[int, str, np.ndarray]] = []  # (step, segment name, q) of the last plan
+        self.solutions: list[KinematicSolution] = []  # of the last plan checked
 
     def _reset(self) -> None:
         pose = self.kin.tcp_pose(self.start_q)
@@ -86,7 +104,7 @@ class ReachabilityCheck:
                     yield Finding(FAM403, f"rotate by {ctx.step.degrees:g} degrees turns joint 7 from {self.q[6]:.2f} to {q7:.2f} rad, beyond its range [{PANDA.q_min[6]:.4f}, {PANDA.q_max[6]:.4f}]", ctx.index, "degrees")
                     return
                 seeds = [np.concatenate([self.q[:6], [q7]]), *seeds]
-            r, low = self._solve_clear(seg.position, seg.rotation, seeds, scene.table_height)
+            r, low, solver = self._solve(seg.position, seg.rotation, seeds, scene.table_height)
             p = seg.position
             where = f"({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m"
             if not r.success:
@@ -99,9 +117,23 @@ class ReachabilityCheck:
                 yield Finding(FAM402, f"at the {seg.name} pose at {where} the arm reaches {scene.table_height - low:.3f} m below the table top in every IK solution found", ctx.index)
                 return
             self.q, self.pos, self.rot = r.q, seg.position, seg.rotation
-            self.solutions.append((ctx.index, seg.name, r.q))
+            self.solutions.append(KinematicSolution(ctx.index, seg.name, seg.position, seg.rotation, r.q, solver))
 
-    def _solve_clear(self, p: np.ndarray, R: np.ndarray, seeds: list[np.ndarray], table: float) -> tuple[IKResult, float]:
+    def solution_for(self, seg: Segment) -> np.ndarray | None:
+        """The joint solution (rad) this pass accepted for the move segment ``seg`` of the last plan, or ``None``."""
+        return solution_for(self.solutions, seg)
+
+    def _solve(self, p: np.ndarray, R: np.ndarray, seeds: list[np.ndarray], table: float) -> tuple[IKResult, float, str]:
+        """The fast walk when it accepts the pose; otherwise (and always with ``exact``) the exact walk decides."""
+        if self.fast is not None:
+            r, low = self._solve_clear(p, R, seeds, table, self.fast)
+            if r.success and low >= table:
+                return r, low, "fast"
+        r, low = self._solve_clear(p, R, seeds, table, self.ik)
+        return r, low, "exact"
+
+    def _solve_clear(self, p: np.ndarray, R: np.ndarray, seeds: list[np.ndarray], table: float,
+                     ik: PandaIK | FastPoseIK) -> tuple[IKResult, float]:
         """IK from each seed in turn (then seeds aimed at the target's azimuth, with the wrist turned by
         +-90 degrees) until a solution keeps the arm above the table; returns it and its lowest point (m)."""
         aim = np.array(self.start_q, dtype=float)
@@ -109,7 +141,7 @@ class ReachabilityCheck:
         extra = [aim] + [np.concatenate([s[:6], [s[6] + d]]) for s in (seeds[0], aim) for d in (np.pi / 2, -np.pi / 2)]
         best: tuple[IKResult, float] | None = None
         for seed in [*seeds, *extra]:
-            r = self.ik.solve(p, R, [seed])
+            r = ik.solve(p, R, [seed])
             if not r.success:
                 best = best or (r, -np.inf)
                 continue

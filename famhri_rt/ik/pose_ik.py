@@ -1,0 +1,69 @@
+"""Plan-time pose IK that answers like :class:`~famhri_rt.kinematics.ik.PandaIK`, fast.
+
+``FastPoseIK.solve(p*, R*, seeds)`` has ``PandaIK.solve``'s contract: the
+seeds are tried in turn, the first one whose solve meets the tolerances
+(position m, orientation rad) is returned, else the attempt with the smallest
+position error, with ``success = False``. Per seed it first runs the
+Gauss-Newton solve of :mod:`famhri_rt.ik.pose_newton` on the same cost, the
+same box and the same posture seed; only a *certain* answer (converged to an
+interior stationary point, residuals ten times inside the tolerances) is
+taken. Any other outcome runs the exact IPOPT solve for that seed, so a
+failure is only ever reported by IPOPT, as before.
+
+Measured on every pose of the appendix plans over 20 seeds (``benchmarks/bench_verify.py
+--kinematic``), the Newton answer is within about 1e-5 rad of IPOPT's (IPOPT stops
+at its own barrier tolerance) and costs about 0.3-1 ms against 20-40 ms.
+
+``stats`` counts the answers by path (``newton``, ``ipopt``) since construction.
+Used by the verifier's kinematic pass, and a drop-in for the executor's
+pre-segment IK (``SegmentChecker(FastPoseIK(), ...)``). Never raises for an
+unreachable target.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+
+import numpy as np
+
+from famhri_rt.kinematics.ik import IKResult, IKSettings, PandaIK
+
+from .pose_newton import NewtonSettings, PoseNewton
+
+#: ``IKResult.status`` of an answer from the Newton solve.
+NEWTON_STATUS = "Newton_Certain"
+
+
+class FastPoseIK:
+    """Newton first, IPOPT where Newton is not certain; the API of :class:`PandaIK`."""
+
+    def __init__(self, settings: IKSettings | None = None, newton: NewtonSettings | None = None,
+                 exact: PandaIK | None = None) -> None:
+        self.settings = settings or (exact.settings if exact is not None else IKSettings())
+        self.exact = exact or PandaIK(self.settings)
+        self.newton = PoseNewton(self.settings, newton)
+        self.q_lo, self.q_hi = self.exact.q_lo, self.exact.q_hi
+        self.stats: Counter[str] = Counter()
+
+    def fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """TCP position (m) and rotation matrix (the exact solver's casadi model)."""
+        return self.exact.fk(q)
+
+    def solve(self, p_target: np.ndarray, R_target: np.ndarray, seeds: list[np.ndarray]) -> IKResult:
+        """Solve from each seed in turn until one meets the tolerances (see the module docstring)."""
+        t0 = time.perf_counter()
+        best: IKResult | None = None
+        for seed in seeds:
+            g = self.newton.solve(p_target, R_target, seed)
+            if g.certain:
+                self.stats["newton"] += 1
+                return IKResult(True, g.q, g.position_error, g.rotation_error, time.perf_counter() - t0, NEWTON_STATUS)
+            self.stats["ipopt"] += 1
+            r = self.exact.solve(p_target, R_target, [seed])
+            if r.success:
+                return IKResult(True, r.q, r.position_error, r.rotation_error, time.perf_counter() - t0, r.status)
+            if best is None or r.position_error < best.position_error:
+                best = r
+        assert best is not None, "solve() needs at least one seed"
+        return IKResult(False, best.q, best.position_error, best.rotation_error, time.perf_counter() - t0, best.status)
