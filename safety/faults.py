@@ -50,6 +50,11 @@ FLT517_STEP_NOT_EXECUTABLE = "FLT517"
 FLT518_SWEPT_COLLISION = "FLT518"
 FLT519_SEGMENT_UNREACHABLE = "FLT519"
 FLT520_PATH_BLOCKED = "FLT520"
+FLT521_EXTERNAL_STOP = "FLT521"
+FLT522_TRACKING_ERROR = "FLT522"
+FLT523_STALE_SENSOR = "FLT523"
+FLT524_LOST_OBJECT = "FLT524"
+FLT525_STALE_SCENE = "FLT525"
 
 FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT501_JOINT_POSITION, _E, "commanded joint position outside the Panda's range"),
@@ -72,6 +77,11 @@ FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT518_SWEPT_COLLISION, _E, "refused before moving: the exact meshes would collide along the segment"),
     FaultInfo(FLT519_SEGMENT_UNREACHABLE, _E, "refused before moving: the segment's end pose has no IK solution within the limits"),
     FaultInfo(FLT520_PATH_BLOCKED, _E, "an obstacle holds the arm back from its reference (collision dampers at the safety distance)"),
+    FaultInfo(FLT521_EXTERNAL_STOP, _E, "stop requested from outside the loop (e-stop, cancel, shutdown)"),
+    FaultInfo(FLT522_TRACKING_ERROR, _C, "the measured joints differ from the command by more than the tracking bound"),
+    FaultInfo(FLT523_STALE_SENSOR, _C, "the measured joint state has not changed for K ticks while motion is commanded"),
+    FaultInfo(FLT524_LOST_OBJECT, _E, "the held object is no longer between the fingers"),
+    FaultInfo(FLT525_STALE_SCENE, _E, "perception has not delivered a scene for longer than its bound"),
 )
 
 _BY_CODE = {f.code: f for f in FAULTS}
@@ -87,12 +97,15 @@ class Fault:
     """A violation: ``code``, the control ``tick`` it was seen at, and the values.
 
     ``values`` maps names to numbers (e.g. ``{"joint": 4, "value": 2.3,
-    "limit": 2.175}``); units are those of the checked quantity.
+    "limit": 2.175}``); units are those of the checked quantity. ``detail`` is
+    an optional line of text (the reason of an external stop, the object that
+    was lost and where it was last seen).
     """
 
     code: str
     tick: int
     values: dict[str, float] = field(default_factory=dict)
+    detail: str = ""
 
     @property
     def info(self) -> FaultInfo:
@@ -100,7 +113,10 @@ class Fault:
         return fault_info(self.code)
 
     def to_json(self) -> dict[str, object]:
-        """Plain JSON-ready dict (``code``, ``severity``, ``title``, ``tick``, ``values``)."""
+        """Plain JSON-ready dict (``code``, ``severity``, ``title``, ``tick``, ``values``, and ``detail`` if any)."""
         i = self.info
-        return {"code": self.code, "severity": i.severity.value, "title": i.title, "tick": self.tick,
-                "values": dict(self.values)}
+        out: dict[str, object] = {"code": self.code, "severity": i.severity.value, "title": i.title, "tick": self.tick,
+                                  "values": dict(self.values)}
+        if self.detail:
+            out["detail"] = self.detail
+        return out

@@ -5,7 +5,10 @@ World faults (act on the physics; every call takes effect at the next step):
 * :func:`drop_obstacle` / :func:`park_obstacle`: put a pre-allocated mocap box
   (see :mod:`.obstacles`) anywhere, e.g. into the arm's path, or back.
 * :func:`push`: an external force (N) and torque (N m) on a robot link or an
-  object, until :func:`clear_push` (a person bumping the arm).
+  object, until :func:`clear_push` (a person bumping the arm). Only bodies
+  that exist after MuJoCo merged the fixed joints take a push: the hand,
+  ``panda_link8`` and the TCP frame are part of ``panda_link7`` (pushing
+  ``panda_hand`` pushes ``panda_link7``, at its centre of mass).
 * :func:`set_grip_friction`: change the finger pads' sliding friction (a wet or
   worn pad: the held object slips).
 * :func:`weaken_joint`: scale a joint's torque limit (a weak or failing drive:
@@ -16,6 +19,9 @@ World faults (act on the physics; every call takes effect at the next step):
 
 Sensor faults wrap the robot interface: :class:`FaultySensors` returns biased,
 noisy or frozen (stale) states while passing commands through.
+
+Faults of the loop itself (a failed QP, a non-finite command, scripted
+compute times, a perception dropout) are in :mod:`.loop_faults`.
 """
 
 from __future__ import annotations
@@ -47,10 +53,21 @@ def park_obstacle(world: World, name: str) -> None:
     drop_obstacle(world, name, park_position(index))
 
 
+#: URDF bodies MuJoCo merged into ``panda_link7`` (fixed joints).
+MERGED_INTO_LINK7 = frozenset({"panda_link8", "panda_hand", "panda_hand_tcp"})
+
+
 def _body_id(world: World, target: str) -> int:
     if target in world.objects:
         return world.objects[target].body
-    return world.model.body(target).id
+    name = "panda_link7" if target in MERGED_INTO_LINK7 else target
+    try:
+        return world.model.body(name).id
+    except KeyError:
+        bodies = [world.model.body(b).name for b in range(1, world.model.nbody)]
+        raise ValueError(f"push: no body {target!r} in the simulated world; robot links are "
+                         f"{', '.join(b for b in bodies if b.startswith('panda_'))} (the hand is part of panda_link7), "
+                         f"objects are {', '.join(world.objects)}") from None
 
 
 def push(world: World, target: str, force: tuple[float, float, float],

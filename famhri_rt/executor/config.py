@@ -7,6 +7,10 @@ from dataclasses import dataclass, field
 from famhri_rt.ik.config import DiffIKConfig
 from famhri_rt.ik.dampers import DamperParams
 from famhri_rt.motion.limits import MotionLimits
+from famhri_rt.safety.lost_object import OFFSET_MARGIN, WIDTH_MARGIN
+from famhri_rt.safety.stale_scene import SCENE_MAX_AGE
+from famhri_rt.safety.stale_sensor import MOTION_SPEED, STALE_TICKS
+from famhri_rt.safety.tracking import TRACKING_BOUND, TRACKING_PERSISTENCE
 from famhri_rt.skills.config import SkillConfig
 
 
@@ -31,7 +35,18 @@ class ExecutorConfig:
     - ``settle_time`` (s): hold still at the end before judging the outcome;
     - ``blocked_distance``, ``blocked_lag`` (m): a move is blocked (FLT520) when a
       proxy is within ``d_safe + blocked_distance`` while the commanded TCP lags
-      the reference by more than ``blocked_lag``.
+      the reference by more than ``blocked_lag``;
+    - ``tracking_bound`` (rad), ``tracking_persistence`` (ticks): FLT522 when the
+      measured joints differ from the command by more than the bound on that
+      many ticks in a row (:mod:`famhri_rt.safety.tracking`);
+    - ``stale_ticks``, ``stale_motion_speed`` (rad/s): FLT523 when the measured
+      ``q`` repeats exactly for that many ticks while a commanded joint speed
+      exceeds the threshold (:mod:`famhri_rt.safety.stale_sensor`);
+    - ``scene_max_age`` (s): FLT525 when no new scene arrived for longer while a
+      move runs or a step is compiled (:mod:`famhri_rt.safety.stale_scene`);
+    - ``lost_width_margin``, ``lost_offset_margin`` (m): FLT524 when the fingers
+      close that much further than at the grasp, or the perceived held object
+      sits that much further from the TCP (:mod:`famhri_rt.safety.lost_object`).
     """
 
     dt: float = 0.001
@@ -57,3 +72,10 @@ class ExecutorConfig:
     settle_time: float = 1.5
     blocked_distance: float = 0.003
     blocked_lag: float = 0.005
+    tracking_bound: float = TRACKING_BOUND
+    tracking_persistence: int = TRACKING_PERSISTENCE
+    stale_ticks: int = STALE_TICKS
+    stale_motion_speed: float = MOTION_SPEED
+    scene_max_age: float = SCENE_MAX_AGE
+    lost_width_margin: float = WIDTH_MARGIN
+    lost_offset_margin: float = OFFSET_MARGIN

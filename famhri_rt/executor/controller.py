@@ -17,6 +17,12 @@ repeated ``q``). Witnesses and damper rows stay in preallocated arrays
 obstacles that did not move (:func:`scene_obstacles` with the previous list),
 so the distance field keeps its pairs and bounds; the workspace box and the
 Cartesian speed bound are kept as plain floats for the monitors.
+
+Fault injection (:class:`~.injection.LoopInjection`, tests and the campaign):
+at a tick in ``qp_fail_ticks`` the solved QP's result is treated as failed
+(FLT511 on the same path as a real failure); at a tick in
+``non_finite_ticks`` the new command carries a NaN, which the joint monitor
+reports (FLT512) before the command could be written.
 """
 
 from __future__ import annotations
@@ -41,6 +47,7 @@ from famhri_rt.safety.faults import FLT511_QP_FAILED, FLT513_TRAJECTORY_GENERATI
 from famhri_rt.safety.monitors import JointMonitor, check_cartesian_speed, check_min_distance, check_workspace
 
 from .config import ExecutorConfig
+from .injection import LoopInjection
 
 
 @dataclass(frozen=True)
@@ -73,6 +80,7 @@ class Controller:
         self._v_max = min(cfg.speed_factor * cfg.motion.v_max, 1.7)  # m/s, the Cartesian speed monitor's bound
         self._tcp_p = kin.data.oMf[kin.tcp_id].translation  # live view
         self.obstacles: list[Obstacle] = []
+        self.inject = LoopInjection()
         self.set_scene(scene)
 
     def set_scene(self, scene: Scene) -> None:
@@ -103,11 +111,19 @@ class Controller:
         rows = self.field.damper_rows(witnesses, cfg.diffik.max_collision_rows, self._rows)
         d_min = witnesses.minimum()
         res = self.ik.step(s.q, s.dq, ref, self.q_nom, rows)
-        if not res.ok:
-            return TickOutput(s, ref, kin.tcp_pose(s.q).translation, d_min, Fault(FLT511_QP_FAILED, k, {"infeasible": float(res.status is DiffIKStatus.INFEASIBLE), "position_error": res.position_error}))
+        inj = self.inject
+        if not res.ok or k in inj.qp_fail_ticks:
+            values = {"infeasible": float(res.status is DiffIKStatus.INFEASIBLE), "position_error": res.position_error}
+            if res.ok:
+                values["injected"] = 1.0
+            return TickOutput(s, ref, kin.tcp_pose(s.q).translation, d_min, Fault(FLT511_QP_FAILED, k, values))
         cmd = self.filter.step(res.dq)
         if self.filter.failed:
             return TickOutput(s, ref, kin.tcp_pose(s.q).translation, d_min, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 1.0}))
+        if k in inj.non_finite_ticks:
+            bad = cmd.q.copy()
+            bad[0] = np.nan
+            cmd = JointCommandState(bad, cmd.dq, cmd.ddq)
         J = kin.tcp_jacobian(cmd.q)
         tcp = self._tcp_p.copy()
         fault = (

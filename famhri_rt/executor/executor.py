@@ -21,6 +21,22 @@ Every tick the monitors (controller), the deadline rule and, every
 ``contact_period`` ticks, the unplanned-contact rule run; the first fault
 starts the safe stop (a Ruckig brake to rest within the limits, then hold),
 and the run ends with a report. Nothing raises out of the loop.
+
+The controller plans from the commanded state; the *measured* state is read
+after every physics step and handed to the measured-state monitors: the
+tracking error (FLT522, :mod:`famhri_rt.safety.tracking`), the stale sensor
+(FLT523, :mod:`famhri_rt.safety.stale_sensor`) and, while an object is held,
+the finger width of the lost-object rule (FLT524,
+:mod:`famhri_rt.safety.lost_object`; its perceived half runs at every scene
+poll). Every ``scene_period`` ticks the newest scene is polled; a poll that
+brings no new scene while a move runs ages it towards FLT525
+(:mod:`famhri_rt.safety.stale_scene`). Before each move segment after a
+step's first, the step's target objects are compared with the newest scene
+and the step is re-compiled if one moved (:mod:`.retarget`).
+
+:meth:`Executor.request_stop` (FLT521) is the one stop path from outside the
+loop: callable from any thread while :meth:`Executor.run` executes, honoured
+within 2 ticks, through the same safe stop (:mod:`.stop_request`).
 """
 
 from __future__ import annotations
@@ -44,9 +60,13 @@ from famhri_rt.robot import GripperCommand, JointCommand, RobotBackend
 from famhri_rt.safety.deadline import DeadlineMonitor
 from famhri_rt.safety.faults import (FLT514_UNPLANNED_CONTACT, FLT515_SEGMENT_TIMEOUT, FLT516_GRASP_MISSED,
                                      FLT517_STEP_NOT_EXECUTABLE, FLT518_SWEPT_COLLISION, FLT519_SEGMENT_UNREACHABLE,
-                                     FLT520_PATH_BLOCKED, Fault)
+                                     FLT520_PATH_BLOCKED, FLT521_EXTERNAL_STOP, Fault)
+from famhri_rt.safety.lost_object import LostObjectMonitor
 from famhri_rt.safety.monitors import JointMonitor
 from famhri_rt.safety.safe_stop import SafeStop, StopReport
+from famhri_rt.safety.stale_scene import SceneFreshness
+from famhri_rt.safety.stale_sensor import StaleSensorMonitor
+from famhri_rt.safety.tracking import TrackingMonitor
 from famhri_rt.skills.advance import advance
 from famhri_rt.skills.compile import LIQUID, SkillError, compile_step
 from famhri_rt.skills.free_spot import NoFreeSpot
@@ -56,8 +76,11 @@ from .channels import ContactSensor, Perception, TcpProbe
 from .clock import SimClock, WallClock
 from .config import ExecutorConfig
 from .controller import Controller
+from .injection import LoopInjection
 from .recorder import Recorder
+from .retarget import moved, step_targets
 from .segment_check import SegmentChecker
+from .stop_request import StopRequest
 
 ROBOT_PREFIX = "panda_"
 
@@ -102,48 +125,78 @@ class Executor:
         self.cfg = config or ExecutorConfig()
         self.kin = kinematics or PandaKinematics()
         self.checker = SegmentChecker(PandaIK(), SweptChecker(self.kin))
-        self.overrun_ticks: set[int] = set()  # fault injection: ticks that overrun their deadline
+        self.inject = LoopInjection()  # fault injection at chosen ticks (tests, the fault campaign)
         self.on_tick: list[Callable[[int], None]] = []  # called after each tick (fault injection, viewers)
         self.unplanned_contact: tuple[str, str] | None = None  # what touched, for the fault report
         self.blocked_by: str | None = None  # what the exact-mesh sweep hit
+        self.retargeted: list[tuple[int, str]] = []  # (step, object id) re-compiled because the object moved
+        self.k = 0
+        self._stop = StopRequest()
+
+    @property
+    def overrun_ticks(self) -> set[int]:
+        """Ticks that overrun their deadline on purpose (FLT508); same as ``inject.overrun_ticks``."""
+        return self.inject.overrun_ticks
+
+    @overrun_ticks.setter
+    def overrun_ticks(self, ticks: set[int]) -> None:
+        self.inject.overrun_ticks = set(ticks)
+
+    def request_stop(self, reason: str) -> bool:
+        """Stop the running plan: FLT521 with ``reason``, through the safe stop, within 2 ticks.
+
+        Safe to call from any thread (and from an ``on_tick`` hook). Returns
+        True when a run is executing and will stop (or is already stopping
+        for this request); False when no run is executing (nothing to stop).
+        """
+        return self._stop.request(reason, self.k)
 
     # -- the loop --------------------------------------------------------------------------
 
     def run(self, plan: Plan) -> ExecutionResult:
         """Execute ``plan`` (already verified); returns the outcome, never raises on faults."""
+        self._stop.arm()
+        try:
+            return self._run(plan)
+        finally:
+            self._stop.disarm()
+
+    def _run(self, plan: Plan) -> ExecutionResult:
         cfg = self.cfg
         scene = self.perception.latest()
         plan = bind_pixels(plan, scene)  # pixels name what the camera saw at the start, not a later view
         st = self.robot.read_state()
+        self.measured = st
         self.ctrl = Controller(self.kin, st.q, scene, cfg)
+        self.ctrl.inject = self.inject
         self.ctrl.gripper_width = st.gripper_width
         self.deadline = DeadlineMonitor(cfg.dt, cfg.paced, cfg.max_consecutive_misses, cfg.hard_bound)
+        self.tracking = TrackingMonitor(cfg.tracking_bound, cfg.tracking_persistence)
+        self.stale = StaleSensorMonitor(cfg.stale_ticks, cfg.stale_motion_speed)
+        self.freshness = SceneFreshness(cfg.dt, cfg.scene_max_age)
+        self.lost: LostObjectMonitor | None = None
         self.clock = WallClock(cfg.dt) if cfg.paced else SimClock()
         self.rec = Recorder()
         self.k, self._t_start, self._wall0 = 0, st.t, time.perf_counter()
         self.segment: Segment | None = None
         self.held: str | None = scene.gripper.holding if scene.gripper is not None else None
+        self._scene = scene
+        self.retargeted = []
         result = ExecutionResult(False, 0, recorder=self.rec)
         sym = initial_state(scene)
         self.clock.start()
         try:
             for i in range(len(plan.steps)):
-                scene = self.perception.latest()
-                self.ctrl.set_scene(scene)
+                scene = self._poll_scene(depends=True)
                 sym = _refresh(sym, scene)
-                ref = self.ctrl.reference.state
-                try:
-                    segments = compile_step(plan, i, sym, scene, ref.p, ref.R, cfg.skills)
-                except (SkillError, NoFreeSpot, KeyError) as exc:
-                    raise _Stopped(Fault(FLT517_STEP_NOT_EXECUTABLE, self.k, {"step": float(i)})) from exc
-                for seg in segments:
-                    self._run_segment(seg)
+                segments, scene = self._run_step(plan, i, sym, scene)
                 sym = advance(plan, i, sym, scene, segments, cfg.skills.geometry)
                 result.steps_done = i + 1
             self.segment = None
             self._hold(cfg.settle_time)
             result.completed = True
         except _Stopped as stop:
+            self._stop.disarm()  # already stopping: a later request changes nothing
             result.faults.append(stop.fault)
             result.stop, result.stop_violations = self._safe_stop(stop.fault)
         result.missed_deadlines = self.deadline.missed
@@ -151,9 +204,57 @@ class Executor:
         result.wall_s = time.perf_counter() - self._wall0
         return result
 
+    def _run_step(self, plan: Plan, i: int, sym: PlanState, scene: Scene) -> tuple[list[Segment], Scene]:
+        """Compile step ``i`` and run its segments; re-compile when a target moved (at most 3 times).
+
+        Returns the segments that ran last and the scene they were compiled against.
+        """
+        segments = self._compile(plan, i, sym, scene)
+        targets = step_targets(plan.steps[i], scene, sym.holding)
+        pending, retargets = list(segments), 0
+        while pending:
+            seg = pending.pop(0)
+            if targets and seg.kind == "move" and len(pending) < len(segments) - 1:
+                gone = moved(targets, self._scene)
+                if gone:
+                    if retargets == 3:
+                        raise _Stopped(Fault(FLT517_STEP_NOT_EXECUTABLE, self.k, {"step": float(i)},
+                                             f"target {gone[0]} keeps moving"))
+                    retargets += 1
+                    self.retargeted.append((i, gone[0]))
+                    scene = self._scene
+                    sym = _refresh(sym, scene)
+                    segments = self._compile(plan, i, sym, scene, f"target {gone[0]} moved")
+                    targets = step_targets(plan.steps[i], scene, sym.holding)
+                    pending = list(segments)
+                    continue
+            self._run_segment(seg)
+        return segments, scene
+
+    def _compile(self, plan: Plan, i: int, sym: PlanState, scene: Scene, why: str = "") -> list[Segment]:
+        self.ctrl.set_scene(scene)
+        ref = self.ctrl.reference.state
+        try:
+            return compile_step(plan, i, sym, scene, ref.p, ref.R, self.cfg.skills)
+        except (SkillError, NoFreeSpot, KeyError) as exc:
+            detail = f"{why}: {exc}" if why else str(exc)
+            raise _Stopped(Fault(FLT517_STEP_NOT_EXECUTABLE, self.k, {"step": float(i)}, detail)) from exc
+
+    def _poll_scene(self, depends: bool) -> Scene:
+        """Poll perception; a new scene object replaces the old one (FLT525 if it is too old while needed)."""
+        scene = self.perception.latest()
+        if scene is not self._scene:
+            self._scene = scene
+            self.freshness.delivered(self.k)
+            self.ctrl.set_scene(scene)
+        fault = self.freshness.check(self.k, depends)
+        if fault is not None:
+            raise _Stopped(fault)
+        return scene
+
     def _tick(self) -> None:
-        """One period: controller, command, deadline, physics/pacing, contacts, perception."""
-        k, cfg = self.k, self.cfg
+        """One period: controller, command, deadline, physics/pacing, measured state, hooks, checks."""
+        k, cfg, inj = self.k, self.cfg, self.inject
         t0 = time.perf_counter()
         out = self.ctrl.tick(k)
         self.last = out
@@ -161,13 +262,14 @@ class Executor:
             c = out.command
             self.robot.write_command(JointCommand(c.q, c.dq))
         compute = time.perf_counter() - t0
-        injected = k in self.overrun_ticks
-        if injected:
+        injected = k in inj.overrun_ticks
+        if injected and cfg.paced:
             time.sleep(2 * cfg.dt)
             compute = time.perf_counter() - t0
         late = self.clock.wait(k)
         self.rec.lateness.append(late)
         self.robot.step()
+        meas = self.measured = self.robot.read_state()
         seg = self.segment
         tcp = self.probe.tcp_position() if self.probe is not None else None
         st_t = k * cfg.dt
@@ -176,13 +278,31 @@ class Executor:
         self.k += 1
         for hook in self.on_tick:
             hook(k)
-        fault = out.fault or self.deadline.check(k, compute, injected)
+        fault = out.fault or self.deadline.check(k, compute, injected, inj.compute_times.get(k))
+        if fault is None and (req := self._stop.pending()) is not None:
+            fault = Fault(FLT521_EXTERNAL_STOP, k, {"requested_tick": float(req[1])}, req[0])
+        if fault is None:
+            fault = (self.tracking.check(k, out.command.q, meas.q)
+                     or self.stale.check(k, meas.q, out.command.dq)
+                     or (self.lost.check_width(k, meas.gripper_width) if self.lost is not None else None))
         if fault is None and k % cfg.contact_period == 0:
             fault = self._contact_fault(k)
         if fault is not None:
             raise _Stopped(fault)
         if k % cfg.scene_period == 0:
-            self.ctrl.set_scene(self.perception.latest())
+            scene = self._poll_scene(depends=seg is not None and seg.kind == "move")
+            if self.lost is not None:
+                self._check_perceived(k, scene)
+
+    def _check_perceived(self, k: int, scene: Scene) -> None:
+        lost = self.lost
+        assert lost is not None
+        o = scene.object(lost.object_id)
+        tcp = self.kin.tcp_pose(self.measured.q).translation
+        fault = lost.check_perceived(k, None if o is None else tuple(float(v) for v in o.position),  # type: ignore[arg-type]
+                                     (float(tcp[0]), float(tcp[1]), float(tcp[2])))
+        if fault is not None:
+            raise _Stopped(fault)
 
     def _contact_fault(self, k: int) -> Fault | None:
         if self.contact_sensor is None:
@@ -216,6 +336,7 @@ class Executor:
         cfg = self.cfg
         self.segment = seg
         self.ctrl.exclude = seg.approach | ({seg.holding} if seg.holding else frozenset())
+        self._check_stop_request()
         if seg.kind == "move":
             ref = self.ctrl.reference.state
             pre = self.checker.check(seg, self.ctrl.state.q, self.ctrl.scene, self.ctrl.gripper_width, ref.p, ref.R)
@@ -224,6 +345,7 @@ class Executor:
             if pre.blocked_by is not None:
                 self.blocked_by = pre.blocked_by
                 raise _Stopped(Fault(FLT518_SWEPT_COLLISION, self.k, {"step": float(seg.step), "clearance_m": pre.clearance}))
+            self._check_stop_request()
             self.ctrl.q_nom = pre.q_goal
             limits = replace(cfg.motion, v_max=min(seg.speed or cfg.motion.v_max, cfg.motion.v_max),
                              w_max=min(seg.turn_speed or cfg.motion.w_max, cfg.motion.w_max))
@@ -239,10 +361,18 @@ class Executor:
                 self._tick()
                 self._check_blocked()
         elif seg.kind == "gripper":
+            if seg.holding is None:
+                self.lost = None  # releasing: nothing to lose any more
             self.robot.command_gripper(GripperCommand(seg.width, seg.force if seg.force else 70.0))  # type: ignore[arg-type]
             self._settle_gripper(seg)
         else:
             self._hold(seg.duration)
+
+    def _check_stop_request(self) -> None:
+        """Between ticks (before a segment's checks and after them): honour a pending external stop."""
+        req = self._stop.pending()
+        if req is not None:
+            raise _Stopped(Fault(FLT521_EXTERNAL_STOP, self.k, {"requested_tick": float(req[1])}, req[0]))
 
     def _check_blocked(self) -> None:
         """FLT520 when a proxy sits at the dampers' safety distance while the TCP lags its reference."""
@@ -265,18 +395,30 @@ class Executor:
         cfg = self.cfg
         still_ticks = int(cfg.gripper_settle / cfg.dt)
         end = self.k + int(cfg.gripper_timeout / cfg.dt)
-        last, still = self.robot.read_state().gripper_width, 0
+        last, still = self.measured.gripper_width, 0
         while still < still_ticks:
             if self.k > end:
                 raise _Stopped(Fault(FLT515_SEGMENT_TIMEOUT, self.k, {"gripper_width": last}))
             self._tick()
-            w = self.robot.read_state().gripper_width
+            w = self.measured.gripper_width
             self.ctrl.gripper_width = w
             still = still + 1 if abs(w - last) < cfg.gripper_still * cfg.dt else 0
             last = w
         if seg.name == "grasp" and last < 0.005:
             raise _Stopped(Fault(FLT516_GRASP_MISSED, self.k, {"gripper_width": last}))
         self.held = seg.holding
+        if seg.name == "grasp" and seg.holding is not None:
+            self._watch_held(seg.holding, last)
+
+    def _watch_held(self, oid: str, width: float) -> None:
+        """Start the lost-object rule for ``oid`` grasped at finger width ``width`` (m)."""
+        o = self._scene.object(oid)
+        if o is None:
+            return
+        p = tuple(float(v) for v in o.position)
+        tcp = self.kin.tcp_pose(self.measured.q).translation
+        self.lost = LostObjectMonitor(oid, width, math.dist(p, tcp.tolist()), p,  # type: ignore[arg-type]
+                                      self.cfg.lost_width_margin, self.cfg.lost_offset_margin)
 
     def _hold(self, duration: float) -> None:
         for _ in range(int(round(duration / self.cfg.dt))):

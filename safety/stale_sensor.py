@@ -1,0 +1,62 @@
+"""Stale sensor: the measured joint state stops changing while the arm is told to move.
+
+A live encoder reading changes every tick while the joints move: at the
+smallest commanded speed this rule looks at, ``motion_speed`` (rad/s), a
+joint moves ``motion_speed * dt`` = 1e-5 rad per 1 ms tick, far above the
+resolution of the Panda's joint readings, and the simulation's readings
+change in every bit. A frozen driver or a dead bus repeats the last reading
+exactly. The monitor counts consecutive ticks in which the measured ``q``
+(rad) is bit-for-bit the previous one while some commanded joint speed
+``|dq_c|`` exceeds ``motion_speed``; at ``K`` ticks (``stale_ticks``) it raises
+FLT523. Holding still commands no motion, so a reading that freezes while
+the arm rests is only caught once motion is commanded again (then within
+``K`` ticks).
+
+K = 5 (5 ms at 1 kHz): long enough that a reading merely repeated once or
+twice by a jittery bus is not a fault, short enough that the commanded motion
+has not yet drifted measurably from the frozen reading (at 0.5 rad/s, 2.5
+mrad in 5 ms, below the tracking bound), so a freeze is named as what it
+is rather than as a tracking error.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from famhri_rt.safety.faults import FLT523_STALE_SENSOR, Fault
+
+#: Consecutive unchanged readings under commanded motion that make a stale sensor.
+STALE_TICKS: int = 5
+#: Commanded joint speed (rad/s) above which a joint counts as moving.
+MOTION_SPEED: float = 0.01
+
+
+@dataclass
+class StaleSensorMonitor:
+    """FLT523 after ``stale_ticks`` unchanged readings while ``max |dq_c| > motion_speed``."""
+
+    stale_ticks: int = STALE_TICKS
+    motion_speed: float = MOTION_SPEED
+    unchanged: int = 0
+    _last: np.ndarray | None = None
+
+    def check(self, tick: int, q_measured: np.ndarray, dq_commanded: np.ndarray) -> Fault | None:
+        """The fault of this tick, or ``None``."""
+        last = self._last
+        same = last is not None and bool(np.array_equal(q_measured, last))
+        if last is None:
+            self._last = np.array(q_measured, dtype=float)
+        elif not same:
+            last[:] = q_measured
+        moving = float(np.max(np.abs(dq_commanded))) > self.motion_speed
+        if not (same and moving):
+            self.unchanged = 0
+            return None
+        self.unchanged += 1
+        if self.unchanged < self.stale_ticks:
+            return None
+        return Fault(FLT523_STALE_SENSOR, tick, {"unchanged_ticks": float(self.unchanged),
+                                                 "stale_ticks": float(self.stale_ticks),
+                                                 "commanded_speed": float(np.max(np.abs(dq_commanded)))})

@@ -1,0 +1,127 @@
+"""The detections of the measured state, the scene and the loop, on the simulated Panda.
+
+Each case injects one fault into a short run (a 15 cm move up on scenario S2)
+at a chosen tick and checks the code, the tick it was raised at, and that the
+arm then came to rest within the brake bound with no commanded limit broken
+on the way. The slow cases run a pick and a carry.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+
+import numpy as np
+import pytest
+
+from famhri_rt.appendix import COMMANDS
+from famhri_rt.dsl.analysis import analyse
+from famhri_rt.executor.executor import ExecutionResult, Executor
+from famhri_rt.motion.brake import BRAKE_TIME_BOUND
+from famhri_rt.safety.stale_sensor import STALE_TICKS
+from famhri_rt.safety.tracking import TRACKING_PERSISTENCE
+from famhri_rt.sim import faults, loop_faults
+from famhri_rt.sim.backend import MujocoPanda
+from famhri_rt.sim.executor_channels import SimChannels
+from famhri_rt.sim.world import build_world
+
+MOVE_UP = [{"action": "move", "offset": {"up": 0.15}}]
+AT = 300  # tick of the injection: the arm is moving up
+
+
+def _run(steps: list[dict[str, object]], scenario: str = "S2", seed: int = 1, sensors: bool = False,
+         dropout: bool = False, setup=None) -> tuple[Executor, ExecutionResult, MujocoPanda]:  # type: ignore[no-untyped-def]
+    world = build_world(scenario, seed)
+    channels = SimChannels(world)
+    robot = MujocoPanda(world)
+    backend = faults.FaultySensors(robot) if sensors else robot
+    perception = loop_faults.PerceptionDropout(channels) if dropout else channels
+    ex = Executor(backend, perception, channels, channels)  # type: ignore[arg-type]
+    scene = channels.latest()
+    plan = analyse(json.dumps(steps), scene).plan
+    assert plan is not None
+    if setup is not None:
+        setup(ex, world, backend, perception)
+    return ex, ex.run(plan), robot
+
+
+def _assert_stopped_at_rest(robot: MujocoPanda, result: ExecutionResult) -> None:
+    assert not result.completed
+    assert result.stop is not None and result.stop.rest_tick is not None
+    assert (result.stop.rest_tick - result.stop.start_tick) * robot.dt <= BRAKE_TIME_BOUND
+    assert result.stop_violations == []
+    for _ in range(50):
+        robot.step()
+    assert float(np.max(np.abs(robot.read_state().dq))) < 1e-3
+
+
+def test_request_stop_from_an_on_tick_hook() -> None:
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        ex.on_tick.append(lambda k: ex.request_stop("operator e-stop") if k == AT else None)
+
+    ex, result, robot = _run(MOVE_UP, setup=setup)
+    assert [(f.code, f.tick) for f in result.faults] == [("FLT521", AT)]
+    assert result.faults[0].detail == "operator e-stop"
+    assert result.stop is not None and result.stop.fault.detail == "operator e-stop"
+    _assert_stopped_at_rest(robot, result)
+    assert not ex.request_stop("after the run")  # nothing to stop any more
+
+
+def test_request_stop_from_another_thread() -> None:
+    go = threading.Event()
+    answer: list[tuple[bool, int]] = []
+
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        def stopper() -> None:
+            go.wait(30.0)
+            answer.append((ex.request_stop("cancelled by the daemon"), ex.k))
+        threading.Thread(target=stopper, daemon=True).start()
+        ex.on_tick.append(lambda k: go.set() if k == AT else None)
+
+    ex, result, robot = _run(MOVE_UP, setup=setup)
+    assert answer and answer[0][0], "the request came after the run"
+    fault = result.faults[0]
+    assert fault.code == "FLT521" and fault.detail == "cancelled by the daemon"
+    assert fault.tick - int(fault.values["requested_tick"]) <= 2
+    _assert_stopped_at_rest(robot, result)
+
+
+def _freeze(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+    ex.on_tick.append(lambda k: backend.freeze() if k == AT else None)
+
+
+def _bias(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+    def hook(k: int) -> None:
+        if k == AT:
+            backend.q_bias = np.array([0.0, 0.0, 0.0, 0.05, 0.0, 0.0, 0.0])
+    ex.on_tick.append(hook)
+
+
+def _drop(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+    ex.on_tick.append(lambda k: perception.drop() if k == 100 else None)
+
+
+@pytest.mark.parametrize(("name", "setup", "code", "ticks"), [
+    ("frozen sensor", _freeze, "FLT523", (AT + 1, AT + STALE_TICKS + 1)),
+    ("sensor bias 0.05 rad", _bias, "FLT522", (AT + 1, AT + TRACKING_PERSISTENCE + 1)),
+    ("QP failure", lambda ex, *_: loop_faults.fail_qp(ex, AT), "FLT511", (AT, AT)),
+    ("non-finite command", lambda ex, *_: loop_faults.non_finite_command(ex, AT), "FLT512", (AT, AT)),
+    ("single overrun", lambda ex, *_: loop_faults.script_overrun(ex, "single", AT), "FLT508", (AT + 1, AT + 1)),
+    ("consecutive misses", lambda ex, *_: loop_faults.script_overrun(ex, "consecutive", AT), "FLT509", (AT + 19, AT + 19)),
+    ("hard overrun", lambda ex, *_: loop_faults.script_overrun(ex, "hard", AT), "FLT510", (AT, AT)),
+    ("perception dropout", _drop, "FLT525", (400, 451)),
+])
+def test_injected_fault_is_detected_and_stopped(name: str, setup, code: str, ticks: tuple[int, int]) -> None:  # type: ignore[no-untyped-def]
+    ex, result, robot = _run(MOVE_UP, sensors=name.startswith("s") or name.startswith("f"),
+                             dropout=name.startswith("perception"), setup=setup)
+    assert [f.code for f in result.faults] == [code], (name, result.faults)
+    assert ticks[0] <= result.faults[0].tick <= ticks[1], (name, result.faults[0])
+    _assert_stopped_at_rest(robot, result)
+
+
+def test_sensor_noise_of_1_mrad_is_no_fault() -> None:
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        backend.q_noise = 0.001
+
+    ex, result, robot = _run(MOVE_UP, sensors=True, setup=setup)
+    assert result.completed and result.faults == []
