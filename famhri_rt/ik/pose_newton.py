@@ -17,17 +17,19 @@ where the minimiser's ``|phi|`` is about 1e-7 rad, by nothing a float can
 hold, so both have the same minimisers there. Jacobian of ``r``:
 ``[sqrt(w_p) J_v;  sqrt(w_r) Jlog(R*^T R) R^T J_w;  sqrt(w_s) I]`` (``J_v``,
 ``J_w`` the ``LOCAL_WORLD_ALIGNED`` TCP Jacobian's rows, ``Jlog`` Pinocchio's
-``Jlog3``). Each Gauss-Newton step ``dq = -(J^T J)^-1 J^T r`` is scaled to at
-most ``max_step`` rad per joint and cut to a fraction ``tau`` of the way to
-the nearest bound (as an interior-point method does), then halved until ``m``
-decreases (Armijo). It stops when the step is below ``step_tol`` rad or the
-decrease it predicts, ``-2 g^T dq`` with ``g = J^T r``, is below ``noise``
-times ``m`` (the floating-point resolution of ``m``: no step can be measured
-any more); the last steps are then a few 1e-9 rad.
+``Jlog3``). Each Gauss-Newton step ``dq = -(J^T J)^-1 J^T r`` (the normal
+equations are formed with the weights, never the square roots) is scaled to
+at most ``max_step`` rad per joint, then halved until ``m`` decreases
+(Armijo). It stops when the step is below ``step_tol`` rad or the decrease it
+predicts, ``-2 g^T dq`` with ``g = J^T r``, is below ``noise`` times ``m``
+(the floating-point resolution of ``m``: no step can be measured any more);
+the last steps are then a few 1e-9 rad.
 
-The answer is *certain* only when the solve converged to a point at least
-``interior`` rad inside every bound (no bound active: a stationary point of
-the unconstrained cost, which IPOPT's interior iterates also reach) and the
+The answer is *certain* only when the solve converged, no full step ever
+came within a fraction ``1 - tau`` of the way to a bound (the path stayed clear
+of every bound, where IPOPT's barrier terms vanish and both methods follow the
+same descent to the same interior minimum; a path that meets a bound is left
+to IPOPT), the solution is at least ``interior`` rad inside the box and the
 residuals are below ``accept`` times the IK's tolerances (m, rad). Anything
 else is "not certain", never a verdict: callers fall back to the exact IPOPT
 solve. Never raises.
@@ -84,46 +86,42 @@ class PoseNewton:
         self.q_lo = self.model.lowerPositionLimit + self.settings.margin
         self.q_hi = self.model.upperPositionLimit - self.settings.margin
         st = self.settings
-        self._sp, self._sr, self._ss = np.sqrt(st.w_position), np.sqrt(st.w_rotation), np.sqrt(st.w_posture)
-        self._ss_eye = self._ss * np.eye(self.model.nq)
+        self._w = (st.w_position, st.w_rotation, st.w_posture)
+        self._ws_eye = st.w_posture * np.eye(self.model.nq)
 
-    def _residual(self, q: np.ndarray, p_t: np.ndarray, R_t: np.ndarray, q_s: np.ndarray,
-                  jacobian: bool) -> tuple[np.ndarray, np.ndarray | None, np.ndarray, np.ndarray]:
-        """``r(q)`` (13), its Jacobian (13x7, or ``None``), and the TCP position (m) and rotation at ``q``."""
-        s = self.settings
-        if jacobian:
-            J = pin.computeFrameJacobian(self.model, self.data, q, self.frame, LWA)
-            pin.updateFramePlacement(self.model, self.data, self.frame)
-        else:
-            pin.forwardKinematics(self.model, self.data, q)
-            pin.updateFramePlacement(self.model, self.data, self.frame)
-        M = self.data.oMf[self.frame]
-        p, R = M.translation.copy(), M.rotation.copy()
+    def _evaluate(self, q: np.ndarray, p_t: np.ndarray, R_t: np.ndarray,
+                  q_s: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """At ``q``: ``m``, the normal equations' ``J^T J`` (7x7) and ``g = J^T r``, the TCP position (m) and rotation.
+
+        One Pinocchio pass (``computeFrameJacobian`` places the joints too), so a trial point of the
+        line search that is accepted needs no second pass for the next step.
+        """
+        J = pin.computeFrameJacobian(self.model, self.data, q, self.frame, LWA)
+        M = pin.updateFramePlacement(self.model, self.data, self.frame)
+        p, R = M.translation, M.rotation
         E = R_t.T @ R
+        e_p = p - p_t
         phi = pin.log3(E)
-        r = np.concatenate((self._sp * (p - p_t), self._sr * phi, self._ss * (q - q_s)))
-        if not jacobian:
-            return r, None, p, R
-        Jr = np.empty((13, q.size))
-        Jr[:3] = self._sp * J[:3]
-        Jr[3:6] = self._sr * (pin.Jlog3(E) @ (R.T @ J[3:]))
-        Jr[6:] = self._ss_eye
-        return r, Jr, p, R
+        d = q - q_s
+        Jv = J[:3]
+        Jw = pin.Jlog3(E) @ (R.T @ J[3:])
+        w_p, w_r, w_s = self._w
+        m = w_p * float(e_p @ e_p) + w_r * float(phi @ phi) + w_s * float(d @ d)
+        JtJ = w_p * (Jv.T @ Jv) + w_r * (Jw.T @ Jw) + self._ws_eye
+        g = w_p * (Jv.T @ e_p) + w_r * (Jw.T @ phi) + w_s * d
+        return m, JtJ, g, p.copy(), R.copy()
 
     def solve(self, p_target: np.ndarray, R_target: np.ndarray, seed: np.ndarray) -> NewtonResult:
         """Minimise ``m`` from ``q_s = clip(seed)`` (the posture target is the clipped seed, as for IPOPT)."""
         n = self.newton
         p_t = np.asarray(p_target, dtype=float)
         R_t = np.asarray(R_target, dtype=float)
-        q_s = np.clip(np.asarray(seed, dtype=float), self.q_lo, self.q_hi)
+        q_s = np.minimum(np.maximum(np.asarray(seed, dtype=float), self.q_lo), self.q_hi)
         q = q_s.copy()
+        m, JtJ, g, p, R = self._evaluate(q, p_t, R_t, q_s)
         for it in range(1, n.max_iter + 1):
-            r, J, p, R = self._residual(q, p_t, R_t, q_s, True)
-            assert J is not None
-            m = float(r @ r)
-            g = J.T @ r
-            dq = -np.linalg.solve(J.T @ J, g)
-            big = float(np.max(np.abs(dq)))
+            dq = -np.linalg.solve(JtJ, g)
+            big = float(np.abs(dq).max())
             slope = float(g @ dq)  # half the directional derivative of m along dq, < 0
             if big < n.step_tol or -slope <= n.noise * m:
                 return self._result(True, q, p, R, p_t, R_t, it, "converged")
@@ -131,29 +129,31 @@ class PoseNewton:
                 dq *= n.max_step / big
                 slope *= n.max_step / big
             step = self._to_boundary(q, dq)
+            if step < 1.0:
+                return self._result(False, q, p, R, p_t, R_t, it, "a step would come near a bound")
             for _ in range(n.max_halvings):
                 q_new = q + step * dq
-                r_new = self._residual(q_new, p_t, R_t, q_s, False)[0]
-                if float(r_new @ r_new) <= m + 2e-4 * step * slope:
+                trial = self._evaluate(q_new, p_t, R_t, q_s)
+                if trial[0] <= m + 2e-4 * step * slope:
                     break
                 step *= 0.5
             else:
                 return self._result(False, q, p, R, p_t, R_t, it, "line search stalled")
             q = q_new
-        r, _, p, R = self._residual(q, p_t, R_t, q_s, False)
+            m, JtJ, g, p, R = trial
         return self._result(False, q, p, R, p_t, R_t, n.max_iter, "iteration limit")
 
     def _to_boundary(self, q: np.ndarray, dq: np.ndarray) -> float:
         """Largest step length in ``(0, 1]`` that keeps ``q + t dq`` inside the box by a
-        fraction ``tau`` of the distance to each bound (interior-point fraction to the boundary)."""
+        fraction ``1 - tau`` of the distance to each bound (an interior-point method's
+        fraction to the boundary; below 1, the solve gives the pose up to IPOPT)."""
         tau = self.newton.tau
-        t = 1.0
-        up, down = dq > 0.0, dq < 0.0
-        if np.any(up):
-            t = min(t, float(np.min(tau * (self.q_hi[up] - q[up]) / dq[up])))
-        if np.any(down):
-            t = min(t, float(np.min(tau * (self.q_lo[down] - q[down]) / dq[down])))
-        return t
+        room_hi, room_lo = tau * (self.q_hi - q), tau * (self.q_lo - q)
+        if (dq <= room_hi).all() and (dq >= room_lo).all():
+            return 1.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(dq > 0.0, room_hi / dq, np.where(dq < 0.0, room_lo / dq, np.inf))
+        return float(min(1.0, t.min()))
 
     def _result(self, converged: bool, q: np.ndarray, p: np.ndarray, R: np.ndarray, p_t: np.ndarray,
                 R_t: np.ndarray, iterations: int, reason: str) -> NewtonResult:
