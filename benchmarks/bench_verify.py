@@ -21,8 +21,10 @@ planning agent reuses it), against the old algorithm (``ReachabilityCheck(exact=
 old median and the ratio old / new, every figure also in units of
 ``pink.solve_ik`` (daqp, :mod:`speed_unit`, measured before and after), the load
 average, and how many poses the Newton solve answered and how many fell back to
-IPOPT. The verdicts of both are compared on every plan (a difference is reported
-and fails the run with exit 1).
+IPOPT. Every fast run starts cold (``clear_cache()``); ``cached ms`` is the same
+plan analysed again with the remembered poses (a planning agent's retry). The
+verdicts of all three are compared on every plan (a difference is reported and
+fails the run with exit 1).
 
     python benchmarks/bench_verify.py --kinematic [--seeds 5] [--kin-runs 10] [--old-runs 1] [--json]
 """
@@ -148,26 +150,29 @@ def kinematic(seeds: int, runs: int, old_runs: int) -> dict[str, Any]:
     mismatches: list[str] = []
     static: list[float] = []
     for command, (scenario, build) in COMMANDS.items():
-        new, old = [], []
+        new, old, warm = [], [], []
         for k in range(seeds):
             scene = scenes[scenario, k]
             text = json.dumps(build(scene))
             static += _times(lambda: analyse(text, scene), 5, 1)
             verdicts = []
-            for check, n, out in ((exact, old_runs, old), (fast, runs, new)):
+            for check, n, out in ((exact, old_runs, old), (fast, runs, new), (fast, runs, warm)):
                 for _ in range(n):
+                    if check.fast is not None and out is new:
+                        check.fast.clear_cache()  # cold: nothing remembered from an earlier run
                     t = time.perf_counter()
                     a = analyse(text, scene, extra_checks=[check])
                     out.append((time.perf_counter() - t) * 1e3)
                 verdicts.append([(d.code, d.pointer, d.step, d.message) for d in a.diagnostics])
-            if verdicts[0] != verdicts[1]:
-                mismatches.append(f"{command} seed {k}: old {verdicts[0]} new {verdicts[1]}")
+            if not verdicts[0] == verdicts[1] == verdicts[2]:
+                mismatches.append(f"{command} seed {k}: old {verdicts[0]} new {verdicts[1]} cached {verdicts[2]}")
         per[command] = {"median_ms": statistics.median(new), "p99_ms": _p99(new), "old_median_ms": statistics.median(old),
-                        "ratio_old_over_new": statistics.median(old) / statistics.median(new), "samples": len(new)}
+                        "ratio_old_over_new": statistics.median(old) / statistics.median(new), "samples": len(new),
+                        "cached_median_ms": statistics.median(warm)}
     unit1 = measure_unit()
     unit_ms = statistics.median([unit0.median_ms, unit1.median_ms])
     for row in per.values():
-        for key in ("median_ms", "p99_ms", "old_median_ms"):
+        for key in ("median_ms", "p99_ms", "old_median_ms", "cached_median_ms"):
             row[key.replace("_ms", "_units")] = row[key] / unit_ms
     return {
         "commands": per,
@@ -189,12 +194,12 @@ def print_kinematic(out: dict[str, Any]) -> None:
     print(f"unit: pink.solve_ik (daqp) median {u * 1e3:.1f} us (before {out['unit_before_ms'] * 1e3:.1f}, "
           f"after {out['unit_after_ms'] * 1e3:.1f}); load average {out['loadavg_before'][0]:.2f} -> "
           f"{out['loadavg_after'][0]:.2f} on {out['cores']} cores")
-    print(f"{'command':18s} {'median ms':>10s} {'p99 ms':>8s} {'old ms':>8s} {'old/new':>8s} {'median u':>9s} {'p99 u':>7s} {'old u':>7s}  target")
+    print(f"{'command':18s} {'median ms':>10s} {'p99 ms':>8s} {'old ms':>8s} {'old/new':>8s} {'median u':>9s} {'p99 u':>7s} {'old u':>7s} {'cached ms':>10s}  target")
     for c, r in out["commands"].items():
         t = out["targets_ms"].get(c)
         mark = "" if t is None else f"< {t:.0f} ms {'ok' if r['median_ms'] < t else 'MISSED'}"
         print(f"{c:18s} {r['median_ms']:10.1f} {r['p99_ms']:8.1f} {r['old_median_ms']:8.1f} {r['ratio_old_over_new']:8.1f} "
-              f"{r['median_units']:9.0f} {r['p99_units']:7.0f} {r['old_median_units']:7.0f}  {mark}")
+              f"{r['median_units']:9.0f} {r['p99_units']:7.0f} {r['old_median_units']:7.0f} {r['cached_median_ms']:10.2f}  {mark}")
     print(f"static analyse alone: median {out['static_analyse_ms_median']:.2f} ms ({out['static_analyse_ms_median'] / u:.1f} u); "
           f"poses answered by {out['poses']}")
     for m in out["verdict_mismatches"]:

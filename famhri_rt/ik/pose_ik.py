@@ -14,7 +14,13 @@ Measured on every pose of the appendix plans over 20 seeds (``benchmarks/bench_v
 --kinematic``), the Newton answer is within about 1e-5 rad of IPOPT's (IPOPT stops
 at its own barrier tolerance) and costs about 0.3-1 ms against 20-40 ms.
 
-``stats`` counts the answers by path (``newton``, ``ipopt``) since construction.
+Caching: both solves are deterministic functions of ``(p*, R*, seed)``, so
+each per-seed answer is kept (least recently used first out, ``cache_size``
+entries, keyed by the exact bytes of the three arrays) and a repeated pose, as
+in a planning agent's regenerated plan or a second analysis of the same plan,
+is answered from memory with the very same result. ``clear_cache()`` forgets.
+
+``stats`` counts the answers by path (``newton``, ``ipopt``, ``cached``) since construction.
 Used by the verifier's kinematic pass, and a drop-in for the executor's
 pre-segment IK (``SegmentChecker(FastPoseIK(), ...)``). Never raises for an
 unreachable target.
@@ -23,7 +29,7 @@ unreachable target.
 from __future__ import annotations
 
 import time
-from collections import Counter
+from collections import Counter, OrderedDict
 
 import numpy as np
 
@@ -39,31 +45,55 @@ class FastPoseIK:
     """Newton first, IPOPT where Newton is not certain; the API of :class:`PandaIK`."""
 
     def __init__(self, settings: IKSettings | None = None, newton: NewtonSettings | None = None,
-                 exact: PandaIK | None = None) -> None:
+                 exact: PandaIK | None = None, cache_size: int = 1024) -> None:
         self.settings = settings or (exact.settings if exact is not None else IKSettings())
         self.exact = exact or PandaIK(self.settings)
         self.newton = PoseNewton(self.settings, newton)
         self.q_lo, self.q_hi = self.exact.q_lo, self.exact.q_hi
         self.stats: Counter[str] = Counter()
+        self.cache_size = cache_size
+        self._cache: OrderedDict[bytes, IKResult] = OrderedDict()
 
     def fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """TCP position (m) and rotation matrix (the exact solver's casadi model)."""
         return self.exact.fk(q)
+
+    def clear_cache(self) -> None:
+        """Forget every remembered answer."""
+        self._cache.clear()
 
     def solve(self, p_target: np.ndarray, R_target: np.ndarray, seeds: list[np.ndarray]) -> IKResult:
         """Solve from each seed in turn until one meets the tolerances (see the module docstring)."""
         t0 = time.perf_counter()
         best: IKResult | None = None
         for seed in seeds:
-            g = self.newton.solve(p_target, R_target, seed)
-            if g.certain:
-                self.stats["newton"] += 1
-                return IKResult(True, g.q, g.position_error, g.rotation_error, time.perf_counter() - t0, NEWTON_STATUS)
-            self.stats["ipopt"] += 1
-            r = self.exact.solve(p_target, R_target, [seed])
+            r = self._solve_one(np.asarray(p_target, dtype=float), np.asarray(R_target, dtype=float),
+                                np.asarray(seed, dtype=float))
             if r.success:
-                return IKResult(True, r.q, r.position_error, r.rotation_error, time.perf_counter() - t0, r.status)
+                return IKResult(True, r.q.copy(), r.position_error, r.rotation_error, time.perf_counter() - t0, r.status)
             if best is None or r.position_error < best.position_error:
                 best = r
         assert best is not None, "solve() needs at least one seed"
-        return IKResult(False, best.q, best.position_error, best.rotation_error, time.perf_counter() - t0, best.status)
+        return IKResult(False, best.q.copy(), best.position_error, best.rotation_error, time.perf_counter() - t0,
+                        best.status)
+
+    def _solve_one(self, p: np.ndarray, R: np.ndarray, seed: np.ndarray) -> IKResult:
+        """One seed: the remembered answer, else Newton when certain, else IPOPT."""
+        key = b"".join(np.ascontiguousarray(a).tobytes() for a in (p, R, seed))
+        hit = self._cache.get(key)
+        if hit is not None:
+            self._cache.move_to_end(key)
+            self.stats["cached"] += 1
+            return hit
+        g = self.newton.solve(p, R, seed)
+        if g.certain:
+            self.stats["newton"] += 1
+            r = IKResult(True, g.q, g.position_error, g.rotation_error, 0.0, NEWTON_STATUS)
+        else:
+            self.stats["ipopt"] += 1
+            r = self.exact.solve(p, R, [seed])
+        if self.cache_size > 0:
+            self._cache[key] = r
+            if len(self._cache) > self.cache_size:
+                self._cache.popitem(last=False)
+        return r

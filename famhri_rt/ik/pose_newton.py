@@ -17,8 +17,9 @@ where the minimiser's ``|phi|`` is about 1e-7 rad, by nothing a float can
 hold, so both have the same minimisers there. Jacobian of ``r``:
 ``[sqrt(w_p) J_v;  sqrt(w_r) Jlog(R*^T R) R^T J_w;  sqrt(w_s) I]`` (``J_v``,
 ``J_w`` the ``LOCAL_WORLD_ALIGNED`` TCP Jacobian's rows, ``Jlog`` Pinocchio's
-``Jlog3``). Each Gauss-Newton step ``dq = -(J^T J)^-1 J^T r`` (the normal
-equations are formed with the weights, never the square roots) is scaled to
+``Jlog3``). Each Gauss-Newton step ``dq = -(J^T J)^-1 J^T r`` (normal
+equations formed with the weights, solved by Cholesky: ``J^T J`` is positive
+definite, at least ``w_s I``) is scaled to
 at most ``max_step`` rad per joint, then halved until ``m`` decreases
 (Armijo). It stops when the step is below ``step_tol`` rad or the decrease it
 predicts, ``-2 g^T dq`` with ``g = J^T r``, is below ``noise`` times ``m``
@@ -41,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.lapack import dposv
 
 from famhri_rt.kinematics.ik import IKSettings
 from famhri_rt.kinematics.panda import LWA, TCP_FRAME, load_panda_model
@@ -86,8 +88,9 @@ class PoseNewton:
         self.q_lo = self.model.lowerPositionLimit + self.settings.margin
         self.q_hi = self.model.upperPositionLimit - self.settings.margin
         st = self.settings
-        self._w = (st.w_position, st.w_rotation, st.w_posture)
+        self._w6 = np.array([[st.w_position]] * 3 + [[st.w_rotation]] * 3)
         self._ws_eye = st.w_posture * np.eye(self.model.nq)
+        self._T = np.eye(6)
 
     def _evaluate(self, q: np.ndarray, p_t: np.ndarray, R_t: np.ndarray,
                   q_s: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -98,18 +101,19 @@ class PoseNewton:
         """
         J = pin.computeFrameJacobian(self.model, self.data, q, self.frame, LWA)
         M = pin.updateFramePlacement(self.model, self.data, self.frame)
-        p, R = M.translation, M.rotation
+        p, R = M.translation.copy(), M.rotation.copy()
         E = R_t.T @ R
-        e_p = p - p_t
-        phi = pin.log3(E)
+        e = np.empty(6)
+        e[:3] = p - p_t
+        e[3:] = pin.log3(E)
+        T = self._T  # blockdiag(I, Jlog(E) R^T): the TCP twist to d(p, phi)/dt
+        T[3:, 3:] = pin.Jlog3(E) @ R.T
+        A = T @ J
+        AW = A * self._w6
         d = q - q_s
-        Jv = J[:3]
-        Jw = pin.Jlog3(E) @ (R.T @ J[3:])
-        w_p, w_r, w_s = self._w
-        m = w_p * float(e_p @ e_p) + w_r * float(phi @ phi) + w_s * float(d @ d)
-        JtJ = w_p * (Jv.T @ Jv) + w_r * (Jw.T @ Jw) + self._ws_eye
-        g = w_p * (Jv.T @ e_p) + w_r * (Jw.T @ phi) + w_s * d
-        return m, JtJ, g, p.copy(), R.copy()
+        w_s = self.settings.w_posture
+        m = float(e @ (self._w6[:, 0] * e)) + w_s * float(d @ d)
+        return m, A.T @ AW + self._ws_eye, AW.T @ e + w_s * d, p, R
 
     def solve(self, p_target: np.ndarray, R_target: np.ndarray, seed: np.ndarray) -> NewtonResult:
         """Minimise ``m`` from ``q_s = clip(seed)`` (the posture target is the clipped seed, as for IPOPT)."""
@@ -120,7 +124,7 @@ class PoseNewton:
         q = q_s.copy()
         m, JtJ, g, p, R = self._evaluate(q, p_t, R_t, q_s)
         for it in range(1, n.max_iter + 1):
-            dq = -np.linalg.solve(JtJ, g)
+            dq = -dposv(JtJ, g)[1]
             big = float(np.abs(dq).max())
             slope = float(g @ dq)  # half the directional derivative of m along dq, < 0
             if big < n.step_tol or -slope <= n.noise * m:
@@ -128,9 +132,9 @@ class PoseNewton:
             if big > n.max_step:
                 dq *= n.max_step / big
                 slope *= n.max_step / big
-            step = self._to_boundary(q, dq)
-            if step < 1.0:
+            if not self._clear_of_bounds(q, dq):
                 return self._result(False, q, p, R, p_t, R_t, it, "a step would come near a bound")
+            step = 1.0
             for _ in range(n.max_halvings):
                 q_new = q + step * dq
                 trial = self._evaluate(q_new, p_t, R_t, q_s)
@@ -143,17 +147,10 @@ class PoseNewton:
             m, JtJ, g, p, R = trial
         return self._result(False, q, p, R, p_t, R_t, n.max_iter, "iteration limit")
 
-    def _to_boundary(self, q: np.ndarray, dq: np.ndarray) -> float:
-        """Largest step length in ``(0, 1]`` that keeps ``q + t dq`` inside the box by a
-        fraction ``1 - tau`` of the distance to each bound (an interior-point method's
-        fraction to the boundary; below 1, the solve gives the pose up to IPOPT)."""
+    def _clear_of_bounds(self, q: np.ndarray, dq: np.ndarray) -> bool:
+        """True when ``q + dq`` keeps at least a fraction ``1 - tau`` of the distance from ``q`` to each bound."""
         tau = self.newton.tau
-        room_hi, room_lo = tau * (self.q_hi - q), tau * (self.q_lo - q)
-        if (dq <= room_hi).all() and (dq >= room_lo).all():
-            return 1.0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.where(dq > 0.0, room_hi / dq, np.where(dq < 0.0, room_lo / dq, np.inf))
-        return float(min(1.0, t.min()))
+        return bool((dq <= tau * (self.q_hi - q)).all() and (dq >= tau * (self.q_lo - q)).all())
 
     def _result(self, converged: bool, q: np.ndarray, p: np.ndarray, R: np.ndarray, p_t: np.ndarray,
                 R_t: np.ndarray, iterations: int, reason: str) -> NewtonResult:
