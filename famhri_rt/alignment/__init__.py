@@ -41,6 +41,7 @@ from famhri_rt.alignment.plane import (
     plane_evidence,
 )
 from famhri_rt.alignment.result import AlignmentResult, Evidence
+from famhri_rt.alignment.robot_view import PreparedRobotView, prepare_robot_view
 from famhri_rt.alignment.table_point import TablePointResult, map_table_point
 
 __all__ = [
@@ -63,6 +64,7 @@ __all__ = [
     "OrbBackend",
     "PlaneEvidence",
     "PlaneFit",
+    "PreparedRobotView",
     "Rect",
     "RobotFeatures",
     "SiftBackend",
@@ -82,6 +84,7 @@ __all__ = [
     "match_features",
     "merge_windows",
     "plane_evidence",
+    "prepare_robot_view",
     "ratio_test",
     "robot_features",
     "robot_windows",

@@ -27,7 +27,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from famhri_rt.alignment.backend import MatcherBackend, SiftBackend
+from famhri_rt.alignment.backend import MatcherBackend
 from famhri_rt.alignment.box_votes import count_box_votes
 from famhri_rt.alignment.combine import combine
 from famhri_rt.alignment.features import Features, to_gray
@@ -43,22 +43,12 @@ from famhri_rt.alignment.matching import Matches
 from famhri_rt.alignment.params import AlignmentParams, MatchPass
 from famhri_rt.alignment.plane import PlaneFit, fit_table_plane, plane_evidence
 from famhri_rt.alignment.result import AlignmentResult, Evidence
+from famhri_rt.alignment.robot_view import PreparedRobotView, default_backend
 
 __all__ = ["RobotFeatures", "align", "robot_features", "robot_windows"]
 
 #: Robot-frame features, one set per pass of ``params.passes`` (see :func:`robot_features`).
 RobotFeatures = tuple[Features, ...]
-
-_DEFAULT_BACKEND: SiftBackend | None = None
-
-
-def _backend(backend: MatcherBackend | None) -> MatcherBackend:
-    global _DEFAULT_BACKEND
-    if backend is not None:
-        return backend
-    if _DEFAULT_BACKEND is None:
-        _DEFAULT_BACKEND = SiftBackend()
-    return _DEFAULT_BACKEND
 
 
 def robot_windows(shape: tuple[int, ...], candidates: Sequence[Candidate], mp: MatchPass) -> list[Rect]:
@@ -80,9 +70,11 @@ def robot_features(robot_image: np.ndarray, backend: MatcherBackend | None = Non
     Compute them once per robot frame (when it arrives) and pass them to
     :func:`align` for every target seen in that frame, with the same backend
     and params; :func:`align` keeps the keypoints inside its windows.
+    :func:`~famhri_rt.alignment.robot_view.prepare_robot_view` does the same
+    and more (window lookups by binary search, subsets kept per category).
     """
     params = params or AlignmentParams()
-    be = _backend(backend)
+    be = default_backend(backend)
     gray = to_gray(robot_image)
     r = rect or Rect.full(gray.shape)
     return tuple(be.features(gray, r, p.robot_scale, 1.0, p.dense) for p in params.passes)
@@ -100,32 +92,49 @@ def _fixed(ids: tuple[str, ...], object_id: str | None, decided_by: Evidence, co
                            reason, 0, 0, None, None, None, 0, ())
 
 
-def align(human_image: np.ndarray, robot_image: np.ndarray, target: Target, candidates: Sequence[Candidate],
-          params: AlignmentParams | None = None, backend: MatcherBackend | None = None,
-          robot_feats: RobotFeatures | None = None) -> AlignmentResult:
+def align(human_image: np.ndarray, robot_image: np.ndarray | PreparedRobotView, target: Target,
+          candidates: Sequence[Candidate], params: AlignmentParams | None = None,
+          backend: MatcherBackend | None = None, robot_feats: RobotFeatures | None = None) -> AlignmentResult:
     """Choose the robot-view candidate that is the referred object (see the module docstring).
 
     Args:
         human_image: glasses RGB ``(H, W, 3)`` (or gray) image, pinhole.
-        robot_image: robot camera RGB (or gray) image.
+        robot_image: the robot frame: a :class:`PreparedRobotView` built once per frame
+            (:func:`prepare_robot_view`, the fast path), or its RGB (or gray) image, whose
+            features are then computed in this call's windows.
         target: the referred object's box (and optional mask) in ``human_image``.
         candidates: robot-view detections of the referred object's category.
-        params: thresholds (:class:`AlignmentParams`).
-        backend: the matcher (default :class:`SiftBackend`).
-        robot_feats: robot-frame features from :func:`robot_features` (same
-            backend and params), reused across targets.
+        params: thresholds (:class:`AlignmentParams`); with a prepared view, its own
+            (passing others raises :class:`InputError`).
+        backend: the matcher (default :class:`SiftBackend`; with a prepared view, its own).
+        robot_feats: robot-frame features from :func:`robot_features` (same backend and
+            params), reused across targets: the older form of a prepared view.
     """
+    view = robot_image if isinstance(robot_image, PreparedRobotView) else None
+    if view is not None:
+        params = params or view.params
+        view.check(params, backend)
     params = params or AlignmentParams()
     ids = tuple(c.id for c in candidates)
     if not candidates:
         return _fixed(ids, None, "none", 0.0, True, "no robot-view candidate of the category")
     if len(candidates) == 1:
         return _fixed(ids, ids[0], "only_candidate", 1.0, False, "")
-    human, robot = np.asarray(human_image), np.asarray(robot_image)
+    human = np.asarray(human_image)
+    robot = view.gray if view is not None else np.asarray(robot_image)
     if human.ndim < 2 or robot.ndim < 2 or human.size == 0 or robot.size == 0:
         return _fixed(ids, ids[0], "none", 1.0 / len(ids), True, "an input image is empty")
-    be = _backend(backend)
-    hgray, rgray = to_gray(human), to_gray(robot)
+    be = view.backend if view is not None else default_backend(backend)
+    hgray = to_gray(human)
+    rgray = view.gray if view is not None else to_gray(robot)
+
+    def robot_side(k: int, mp: MatchPass, rects: list[Rect]) -> Features:
+        if view is not None:
+            return view.features_in(k, rects)
+        if robot_feats is not None and k < len(robot_feats):
+            return robot_feats[k].subset(_in_windows(robot_feats[k].points, rects))
+        return Features.concat([be.features(rgray, r, mp.robot_scale, 1.0, mp.dense) for r in rects])
+
     tf = footprint(target.box)
     cfs = [footprint(c.box) for c in candidates]
     boxes = [c.box for c in candidates]
@@ -136,14 +145,11 @@ def align(human_image: np.ndarray, robot_image: np.ndarray, target: Target, cand
     for k, mp in enumerate(params.passes):
         if best is not None and best.ok:
             break
-        rrects = robot_windows(rgray.shape, candidates, mp)
-        if robot_feats is not None and k < len(robot_feats):
-            rf = robot_feats[k].subset(_in_windows(robot_feats[k].points, rrects))
-        else:
-            rf = Features.concat([be.features(rgray, r, mp.robot_scale, 1.0, mp.dense) for r in rrects])
+        rf = robot_side(k, mp, robot_windows(rgray.shape, candidates, mp))
         hrect = window_around(target.box, params.human_grow, mp.human_min_half, hgray.shape)
+        hscale = mp.human_scale_for(max(hrect.width, hrect.height))
         for tilt in mp.tilts:
-            m = be.match(be.features(hgray, hrect, mp.human_scale, tilt, mp.dense), rf)
+            m = be.match(be.features(hgray, hrect, hscale, tilt, mp.dense), rf)
             pooled.append(m)
             tried.append(float(tilt))
             fit = fit_table_plane(m, target.box, boxes, tf.centre, robot_size, params)

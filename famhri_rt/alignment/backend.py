@@ -21,7 +21,7 @@ from typing import Protocol, runtime_checkable
 import cv2
 import numpy as np
 
-from famhri_rt.alignment.features import Features, detect_features
+from famhri_rt.alignment.features import SIFT_OFFSET, Features, detect_features
 from famhri_rt.alignment.geometry import Rect
 from famhri_rt.alignment.matching import Matches, match_features
 
@@ -80,7 +80,8 @@ class SiftBackend:
     def features(self, gray: np.ndarray, rect: Rect, scale: float = 1.0, tilt: float = 1.0,
                  dense: bool = False) -> Features:
         """SIFT + RootSIFT in ``gray[rect]`` (SIFT doubles its input for the first octave)."""
-        return detect_features(self._dense if dense else self._detector, gray, rect, scale, tilt, "l2", root=True)
+        return detect_features(self._dense if dense else self._detector, gray, rect, scale, tilt, "l2", root=True,
+                               offset=SIFT_OFFSET)
 
     def match(self, human: Features, robot: Features) -> Matches:
         """Ratio test (and mutual check) on RootSIFT distances."""

@@ -32,7 +32,7 @@ import numpy as np
 from famhri_rt.alignment.errors import InputError
 from famhri_rt.alignment.geometry import Rect
 
-__all__ = ["Features", "detect_features", "rootsift", "to_gray"]
+__all__ = ["CENTRE_OFFSET", "SIFT_OFFSET", "Features", "detect_features", "rootsift", "to_gray"]
 
 Norm = Literal["l2", "hamming"]
 
@@ -100,13 +100,26 @@ def rootsift(descriptors: np.ndarray) -> np.ndarray:
     return np.sqrt(d)
 
 
+#: Where a detector's keypoint ``(x, y)`` sits in the pixel-edge convention of the image it was given, in
+#: that image's px: ``x + offset``. A detector that reports pixel centres at integers (ORB, most) has
+#: ``0.5``. OpenCV's SIFT first doubles its input (``INTER_LINEAR``, centres aligned: doubled pixel ``j``
+#: is at ``j / 2 - 0.25`` in source centres) and halves the positions it finds there, ``x = j / 2``: the
+#: source centre convention is ``x - 0.25``, the edge convention ``x + 0.25``.
+CENTRE_OFFSET: float = 0.5
+SIFT_OFFSET: float = 0.25
+
+
 def detect_features(detector: cv2.Feature2D, gray: np.ndarray, rect: Rect, scale: float = 1.0, tilt: float = 1.0,
-                    norm: Norm = "l2", root: bool = False) -> Features:
+                    norm: Norm = "l2", root: bool = False, offset: float = CENTRE_OFFSET) -> Features:
     """Keypoints of ``detector`` inside ``rect`` of ``gray``, resampled by ``(scale * tilt, scale)``.
 
-    Positions are mapped back to full-image pixels:
-    ``u = x0 + u_w / (scale * tilt)``, ``v = y0 + v_w / scale``, where
-    ``(u_w, v_w)`` is the position in the resampled window.
+    Positions are mapped back to full-image pixels (pixel-edge convention, :mod:`.geometry`):
+    ``u = x0 + (u_w + offset) / (scale * tilt)``, ``v = y0 + (v_w + offset) / scale``, where
+    ``(u_w, v_w)`` is the detector's position in the resampled window and ``offset`` where that
+    position sits in the window's edge convention (:data:`CENTRE_OFFSET`, :data:`SIFT_OFFSET`).
+    ``cv2.resize`` given ``fx, fy`` maps with exactly those factors and keeps the edges:
+    window px ``[j, j + 1)`` covers ``[j / s, (j + 1) / s)`` of the crop. Without ``offset`` a SIFT keypoint comes out
+    ``0.25 / s`` px up-left of where it is.
     """
     size = (int(gray.shape[1]), int(gray.shape[0])) if gray.ndim >= 2 else (0, 0)
     dim = detector.descriptorSize() if hasattr(detector, "descriptorSize") else 128
@@ -121,8 +134,8 @@ def detect_features(detector: cv2.Feature2D, gray: np.ndarray, rect: Rect, scale
     if not keypoints or desc is None:
         return Features.empty(size, dim, norm, tilt)
     pts = np.array([k.pt for k in keypoints], dtype=np.float32).reshape(-1, 2)
-    pts[:, 0] = pts[:, 0] / sx + r.x0
-    pts[:, 1] = pts[:, 1] / sy + r.y0
+    pts[:, 0] = (pts[:, 0] + offset) / sx + r.x0
+    pts[:, 1] = (pts[:, 1] + offset) / sy + r.y0
     if root and norm == "l2":
         desc = rootsift(desc)
     return Features(pts, desc, size, norm, tilt)

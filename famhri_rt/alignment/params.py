@@ -14,7 +14,11 @@ table plane. Per pass:
 * ``tilts``: horizontal compressions of the human window (:mod:`.features`);
   a pass stops at the first tilt whose plane is trusted with at least
   ``early_exit_local_inliers`` local inliers;
-* ``dense``: ask the backend for more keypoints (SIFT: a lower contrast threshold).
+* ``dense``: ask the backend for more keypoints (SIFT: a lower contrast threshold);
+* ``human_max_side``: the longest side (px) a human window is resampled to
+  (``0`` keeps ``human_scale``): a big object's window (a plate seen from
+  near, 900 px) is shrunk, since SIFT's cost goes with the window's area and
+  its keypoints are scale invariant.
 
 * ``robot_grow``, ``robot_min_half``: the robot windows are squares around
   every candidate, half side ``max(robot_grow * size / 2, robot_min_half)``,
@@ -52,12 +56,22 @@ class MatchPass:
     dense: bool = False
     robot_grow: float = 4.0
     robot_min_half: float = 200.0
+    human_max_side: float = 0.0
 
     def __post_init__(self) -> None:
         if not self.tilts or any(not 0.0 < t <= 4.0 for t in self.tilts):
             raise ValueError("tilts must be a non-empty tuple of factors in (0, 4]")
         if not (0.0 < self.robot_scale <= 4.0 and 0.0 < self.human_scale <= 4.0):
             raise ValueError("scales must be in (0, 4]")
+        if self.human_max_side < 0.0:
+            raise ValueError("human_max_side must be >= 0 (0: no cap)")
+
+    def human_scale_for(self, rect_side: float) -> float:
+        """The human window's scale: ``human_scale``, lowered so that a window of longer side
+        ``rect_side`` (px) is resampled to at most ``human_max_side`` px (0: no cap)."""
+        if self.human_max_side <= 0.0 or rect_side <= 0.0:
+            return self.human_scale
+        return min(self.human_scale, self.human_max_side / rect_side)
 
 
 #: Cheap first pass, then a denser one when no plane was trusted.

@@ -47,16 +47,15 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from famhri_rt.alignment.backend import MatcherBackend, SiftBackend
+from famhri_rt.alignment.backend import MatcherBackend
 from famhri_rt.alignment.features import Features, to_gray
 from famhri_rt.alignment.geometry import Box, Rect, apply_homography, box_contains, window_around
 from famhri_rt.alignment.matching import Matches
 from famhri_rt.alignment.params import AlignmentParams
 from famhri_rt.alignment.plane import fit_homography, local_map_problem
+from famhri_rt.alignment.robot_view import PreparedRobotView, default_backend
 
 __all__ = ["TablePointResult", "map_table_point"]
-
-_DEFAULT_BACKEND: SiftBackend | None = None
 
 
 @dataclass(frozen=True)
@@ -131,7 +130,7 @@ def _fit(m: Matches, uv: tuple[float, float], robot_size: tuple[int, int], param
     return TablePointResult(robot_uv, int(inl.sum()), len(local), len(m), bool(reason), reason, H, tilt)
 
 
-def map_table_point(human_image: np.ndarray, robot_image: np.ndarray, uv: tuple[float, float],
+def map_table_point(human_image: np.ndarray, robot_image: np.ndarray | PreparedRobotView, uv: tuple[float, float],
                     params: AlignmentParams | None = None, backend: MatcherBackend | None = None,
                     robot_feats: tuple[Features, ...] | None = None, robot_rect: Rect | None = None,
                     human_exclude: Sequence[Box] = (), robot_exclude: Sequence[Box] = ()) -> TablePointResult:
@@ -139,7 +138,8 @@ def map_table_point(human_image: np.ndarray, robot_image: np.ndarray, uv: tuple[
 
     Args:
         human_image: glasses RGB (or gray) image, pinhole (undistort a fisheye first).
-        robot_image: robot camera RGB (or gray) image.
+        robot_image: the robot frame: a :class:`PreparedRobotView` built once per frame
+            (the fast path; its params and backend are used), or its RGB (or gray) image.
         uv: the gazed table point in ``human_image`` (px, pixel-edge convention).
         params: thresholds; the passes' scales, tilts, ``dense`` and ``human_min_half``,
             ``ransac_*``, ``min_inliers``, ``min_local_inliers``, ``local_min_radius``,
@@ -149,19 +149,21 @@ def map_table_point(human_image: np.ndarray, robot_image: np.ndarray, uv: tuple[
         robot_rect: the robot image region to match in (default the whole image; ignored with ``robot_feats``).
         human_exclude, robot_exclude: boxes (px) whose keypoints are left out (objects above the table).
     """
-    global _DEFAULT_BACKEND
+    view = robot_image if isinstance(robot_image, PreparedRobotView) else None
+    if view is not None:
+        params = params or view.params
+        view.check(params, backend)
     params = params or AlignmentParams()
-    human, robot = np.asarray(human_image), np.asarray(robot_image)
+    human = np.asarray(human_image)
+    robot = view.gray if view is not None else np.asarray(robot_image)
     if human.ndim < 2 or robot.ndim < 2 or human.size == 0 or robot.size == 0:
         return _weak("an input image is empty")
     u, v = (float(c) for c in uv)
     if not (np.isfinite(u) and np.isfinite(v) and 0.0 <= u <= human.shape[1] and 0.0 <= v <= human.shape[0]):
         return _weak(f"the point ({u:.1f}, {v:.1f}) is outside the human image")
-    if backend is None:
-        _DEFAULT_BACKEND = _DEFAULT_BACKEND or SiftBackend()
-    be = backend or _DEFAULT_BACKEND
-    assert be is not None
-    hgray, rgray = to_gray(human), to_gray(robot)
+    be = view.backend if view is not None else default_backend(backend)
+    hgray = to_gray(human)
+    rgray = view.gray if view is not None else to_gray(robot)
     robot_size = (int(rgray.shape[1]), int(rgray.shape[0]))
     best: TablePointResult | None = None
     for k, mp in enumerate(params.passes):
@@ -169,11 +171,14 @@ def map_table_point(human_image: np.ndarray, robot_image: np.ndarray, uv: tuple[
             break
         rf: Features | None = None  # computed once a human window has keypoints
         hrect = window_around((u, v, u, v), 0.0, mp.human_min_half, hgray.shape)
+        hscale = mp.human_scale_for(max(hrect.width, hrect.height))
         for tilt in mp.tilts:
-            hf = be.features(hgray, hrect, mp.human_scale, tilt, mp.dense)
+            hf = be.features(hgray, hrect, hscale, tilt, mp.dense)
             hf = hf.subset(_outside(hf.points, human_exclude, params.exclude_margin))
             if rf is None and len(hf):
-                if robot_feats is not None and k < len(robot_feats):
+                if view is not None:
+                    rf = view.pass_features(k)
+                elif robot_feats is not None and k < len(robot_feats):
                     rf = robot_feats[k]
                 else:
                     rf = be.features(rgray, (robot_rect or Rect.full(rgray.shape)).clip(rgray.shape), mp.robot_scale,

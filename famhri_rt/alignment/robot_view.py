@@ -1,0 +1,148 @@
+"""The robot camera's frame, prepared once for every alignment against it.
+
+The robot camera is fixed: its frame changes when a new one arrives, not
+when a command ends. Everything :func:`~famhri_rt.alignment.align` and
+:func:`~famhri_rt.alignment.map_table_point` need from that frame alone is
+computed here, once per frame, off the path from the last word to the first
+motion:
+
+* the gray image and its size ``(W, H)`` (px), the range the table plane's
+  mapped points are checked against;
+* per match pass ``k`` (:class:`~famhri_rt.alignment.params.MatchPass`), the
+  features of the whole image at the pass's ``robot_scale`` and ``dense``
+  setting (keypoints in full-image px), with their positions sorted by
+  column ``u`` so that the keypoints of a window are found by two binary
+  searches instead of a test of every keypoint;
+* the window subsets already asked for (one per pass and set of windows),
+  kept for the next target of the same category in the same frame.
+
+A pass's features are computed on first use unless the view is built with
+``eager=True`` (what a running system does when the frame arrives: the
+second, denser pass is then ready too). A view belongs to one backend and one
+:class:`~famhri_rt.alignment.params.AlignmentParams`; aligning with others
+raises :class:`~famhri_rt.alignment.errors.InputError`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from famhri_rt.alignment.backend import MatcherBackend, SiftBackend
+from famhri_rt.alignment.errors import InputError
+from famhri_rt.alignment.features import Features, to_gray
+from famhri_rt.alignment.geometry import Rect
+from famhri_rt.alignment.params import AlignmentParams
+
+__all__ = ["PreparedRobotView", "default_backend", "prepare_robot_view"]
+
+_DEFAULT_BACKEND: SiftBackend | None = None
+
+
+def default_backend(backend: MatcherBackend | None = None) -> MatcherBackend:
+    """``backend``, or the shared default :class:`SiftBackend` (built once per process)."""
+    global _DEFAULT_BACKEND
+    if backend is not None:
+        return backend
+    if _DEFAULT_BACKEND is None:
+        _DEFAULT_BACKEND = SiftBackend()
+    return _DEFAULT_BACKEND
+
+
+@dataclass
+class _PassFeatures:
+    """One pass's whole-image features, sorted by ``u`` (px), and the window subsets asked for so far."""
+
+    feats: Features
+    u_sorted: np.ndarray
+    windows: dict[tuple[Rect, ...], Features] = field(default_factory=dict)
+
+
+@dataclass
+class PreparedRobotView:
+    """A robot frame prepared for alignment (see the module docstring); build it with :func:`prepare_robot_view`.
+
+    Attributes:
+        gray: the frame as 8-bit gray ``(H, W)``.
+        params: the parameters whose passes the features follow.
+        backend: the matcher the features were computed with.
+    """
+
+    gray: np.ndarray
+    params: AlignmentParams
+    backend: MatcherBackend
+    _passes: dict[int, _PassFeatures] = field(default_factory=dict, repr=False)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """``(W, H)`` of the frame (px)."""
+        return int(self.gray.shape[1]), int(self.gray.shape[0])
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(H, W)`` of the frame (px)."""
+        return int(self.gray.shape[0]), int(self.gray.shape[1])
+
+    def check(self, params: AlignmentParams, backend: MatcherBackend | None) -> None:
+        """Raise :class:`InputError` unless this view was prepared with ``params`` and ``backend``."""
+        if params != self.params:
+            raise InputError("the robot view was prepared with other AlignmentParams than this call's")
+        if backend is not None and backend is not self.backend:
+            raise InputError(f"the robot view was prepared with the {self.backend.name!r} backend, "
+                             f"not this call's {backend.name!r}")
+
+    def pass_features(self, k: int) -> Features:
+        """Whole-image features of pass ``k`` (computed on first use)."""
+        return self._pass(k).feats
+
+    def features_in(self, k: int, rects: Sequence[Rect]) -> Features:
+        """The keypoints of pass ``k`` inside the windows ``rects`` (a point at ``[x0, x1] x [y0, y1]``)."""
+        pf = self._pass(k)
+        key = tuple(rects)
+        hit = pf.windows.get(key)
+        if hit is not None:
+            return hit
+        pts = pf.feats.points
+        parts = []
+        for r in rects:
+            lo = int(np.searchsorted(pf.u_sorted, r.x0, side="left"))
+            hi = int(np.searchsorted(pf.u_sorted, r.x1, side="right"))
+            v = pts[lo:hi, 1]
+            parts.append(np.arange(lo, hi)[(v >= r.y0) & (v <= r.y1)])
+        keep = np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
+        out = pf.feats.subset(keep)
+        pf.windows[key] = out
+        return out
+
+    def _pass(self, k: int) -> _PassFeatures:
+        if not 0 <= k < len(self.params.passes):
+            raise InputError(f"pass {k} does not exist (the params have {len(self.params.passes)})")
+        pf = self._passes.get(k)
+        if pf is None:
+            mp = self.params.passes[k]
+            feats = self.backend.features(self.gray, Rect.full(self.gray.shape), mp.robot_scale, 1.0, mp.dense)
+            order = np.argsort(feats.points[:, 0], kind="stable")
+            feats = feats.subset(order)
+            pf = _PassFeatures(feats, np.ascontiguousarray(feats.points[:, 0]))
+            self._passes[k] = pf
+        return pf
+
+
+def prepare_robot_view(robot_image: np.ndarray, params: AlignmentParams | None = None,
+                       backend: MatcherBackend | None = None, eager: bool = True) -> PreparedRobotView:
+    """Prepare the robot frame ``robot_image`` (RGB or gray) for :func:`~famhri_rt.alignment.align`.
+
+    Call it when the frame arrives; ``eager`` computes every pass's features
+    now (else on first use). Raises :class:`InputError` on an image that is
+    not ``(H, W)`` or ``(H, W, 3|4)``.
+    """
+    params = params or AlignmentParams()
+    img = np.asarray(robot_image)
+    gray = to_gray(img) if img.size else np.zeros((0, 0), np.uint8)
+    view = PreparedRobotView(gray, params, default_backend(backend))
+    if eager and gray.size:
+        for k in range(len(params.passes)):
+            view.pass_features(k)
+    return view
