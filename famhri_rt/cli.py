@@ -21,6 +21,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "famhri_rt.commands.fuse",
     "famhri_rt.commands.interact",
     "famhri_rt.commands.eval",
+    "famhri_rt.commands.faults",
     "famhri_rt.commands.gaze",
     "famhri_rt.commands.run_plan",
     "famhri_rt.commands.scene",

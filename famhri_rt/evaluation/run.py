@@ -11,27 +11,23 @@ fails at stage ``command`` without running (the user could not be staged).
 
 :func:`run_jobs`: ``jobs`` worker processes (``forkserver`` context), each
 building its agents once (the embedded model loads in about 5 s), or, with
-``ray_address``, one Ray task per trial (``ray.init(address)``; workers keep
-their agents between tasks). Progress goes to stderr (tqdm when installed).
+Ray, one Ray task per trial (workers keep their agents between tasks), through
+the shared runner :mod:`famhri_rt.parallel`. Progress goes to stderr.
 Failed trials' episodes are moved into ``episodes`` when given.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
 import shutil
-import sys
 import tempfile
 import time
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 os.environ.setdefault("MUJOCO_GL", "egl")
-
-RAY_HINT = "the Ray path needs ray: pip install 'famhri-rt[ray]'"
 
 Result = dict[str, Any]
 
@@ -121,74 +117,19 @@ def _warm(ablation: str, backend: str) -> None:
     agents_for(ablation, backend)
 
 
-def _run_one(job: Job) -> Result:
-    return run_job(job)
-
-
-def _progress(total: int) -> Callable[[Result], None]:
-    try:
-        from tqdm import tqdm
-
-        bar = tqdm(total=total, file=sys.stderr, unit="trial", dynamic_ncols=True)
-        ok = [0]
-
-        def tick(r: Result) -> None:
-            ok[0] += bool(r.get("success"))
-            bar.set_postfix_str(f"ok {ok[0]} | {r['key']} seed {r['seed']}: {'ok' if r.get('success') else r.get('failure_stage')}")
-            bar.update(1)
-            if bar.n == total:
-                bar.close()
-        return tick
-    except ImportError:
-        seen = [0, time.perf_counter()]
-
-        def count(r: Result) -> None:
-            seen[0] += 1
-            sys.stderr.write(f"[{seen[0]}/{total} {time.perf_counter() - seen[1]:.0f}s] {r['key']} seed {r['seed']}: "
-                             f"{'ok' if r.get('success') else 'FAIL ' + str(r.get('failure_stage'))}\n")
-        return count
-
-
-def _ray() -> Any:
-    try:
-        import ray  # type: ignore[import-not-found]
-    except ImportError:
-        raise RuntimeError(RAY_HINT) from None
-    return ray
-
-
-def _ray_results(jobs: list[Job], address: str | None) -> Iterator[Result]:
-    ray = _ray()
-    ray.init(address=address or None, ignore_reinit_error=True)
-    remote = ray.remote(run_job)
-    pending = [remote.remote(j) for j in jobs]
-    while pending:
-        done, pending = ray.wait(pending, num_returns=1)
-        yield ray.get(done[0])
+def _describe(r: Result) -> str:
+    return f"{r['key']} seed {r['seed']}: {'ok' if r.get('success') else r.get('failure_stage')}"
 
 
 def run_jobs(jobs: Iterable[Job], n_jobs: int = 1, ray_address: str | None = None, use_ray: bool = False,
              progress: bool = True) -> list[Result]:
     """Every job's result, in the order of ``jobs`` (see the module docstring); ``RuntimeError`` without ray."""
+    from famhri_rt.parallel import progress_printer, run_tasks
+
     todo = list(jobs)
-    if use_ray:
-        _ray()  # fail before any progress is shown
-    tick = _progress(len(todo)) if progress else (lambda r: None)
-    results: list[Result] = []
-
-    def collect(stream: Iterable[Result]) -> None:
-        for r in stream:
-            tick(r)
-            results.append(r)
-
-    if use_ray:
-        collect(_ray_results(todo, ray_address))
-    elif n_jobs <= 1 or len(todo) <= 1:
-        collect(run_job(j) for j in todo)
-    else:
-        a = todo[0]
-        with mp.get_context("forkserver").Pool(min(n_jobs, len(todo)), initializer=_warm,
-                                               initargs=(a.ablation, a.backend)) as pool:
-            collect(pool.imap_unordered(_run_one, todo))
-    order = {(j.key, j.seed, j.ablation): k for k, j in enumerate(todo)}
-    return sorted(results, key=lambda r: order[(r["key"], r["seed"], r["ablation"])])
+    if not todo:
+        return []
+    tick = progress_printer(len(todo), _describe, "trial", lambda r: bool(r.get("success"))) if progress else None
+    a = todo[0]
+    return run_tasks(run_job, todo, jobs=n_jobs, use_ray=use_ray, ray_address=ray_address, warm=_warm,
+                     warm_args=(a.ablation, a.backend), on_result=tick)

@@ -1,0 +1,41 @@
+"""Run a list of cases through the shared runner and collect their judged records.
+
+:func:`run_campaign` spreads the cases with :func:`famhri_rt.parallel.run_tasks`
+(in this process, ``jobs`` worker processes, or Ray tasks) and returns the
+records in the order of the cases, with the executor recorders of the
+unexpected cases that asked for plots. Each record is re-judged here from
+its data, so the verdict never depends on where the case ran. Progress goes
+to stderr. Raises only ``RuntimeError`` when Ray is asked for and missing.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from .cases import Case
+from .judge import judge
+from .record import CaseRecord
+from .run_case import run_case
+
+
+def _describe(r: dict[str, Any]) -> str:
+    got = ",".join(r.get("codes") or []) or ("completed" if r.get("completed") else "-")
+    return f"{r['case_id']}: {got} {'ok' if r.get('as_expected') else 'UNEXPECTED'}"
+
+
+def run_campaign(cases: list[Case], jobs: int = 1, use_ray: bool = False, ray_address: str | None = None,
+                 progress: bool = True) -> tuple[list[CaseRecord], dict[str, Any]]:
+    """The judged records of ``cases`` (in order) and ``{case_id: recorder}`` for plots."""
+    from famhri_rt.parallel import progress_printer, run_tasks
+
+    tick = progress_printer(len(cases), _describe, "case", lambda r: bool(r.get("as_expected"))) if progress else None
+    raw = run_tasks(run_case, cases, jobs=jobs, use_ray=use_ray, ray_address=ray_address, on_result=tick)
+    recorders: dict[str, Any] = {}
+    records = []
+    for r in raw:
+        rec_obj = r.pop("_recorder", None)
+        rec = judge(CaseRecord.from_dict(r))
+        if rec_obj is not None:
+            recorders[rec.case_id] = rec_obj
+        records.append(rec)
+    return records, recorders
