@@ -16,10 +16,10 @@ from dataclasses import dataclass
 from typing import Any
 
 from .diagnostics import Diagnostic, diag
+from .json_limits import JsonLimitError, raw_decode
 from .jsonpos import line_column
 
 _FENCE = re.compile(r"```[ \t]*([A-Za-z0-9_+-]*)[ \t]*\r?\n(.*?)```", re.DOTALL)
-_DECODER = json.JSONDecoder()
 
 
 @dataclass(frozen=True)
@@ -32,6 +32,8 @@ class Payload:
 
 def _syntax_error(text: str, exc: json.JSONDecodeError, base: int) -> Diagnostic:
     line, column = line_column(text, base + exc.pos)
+    if isinstance(exc, JsonLimitError):
+        return diag("FAM001", f"invalid JSON: {exc.msg}", hint="a plan is a flat list of steps").at(line, column)
     return diag("FAM001", f"invalid JSON: {exc.msg}", hint="check brackets, commas and quotes").at(line, column)
 
 
@@ -42,7 +44,11 @@ def _plan_like(value: Any) -> bool:
 
 
 def _scan_prose(text: str, lo: int, hi: int) -> list[Payload]:
-    """Maximal, non-overlapping plan-like JSON values between ``lo`` and ``hi``."""
+    """Maximal, non-overlapping plan-like JSON values between ``lo`` and ``hi``.
+
+    A value nested beyond the decoder's limit is not prose: its
+    :class:`~.json_limits.JsonLimitError` propagates, to be reported where it is.
+    """
     found: list[Payload] = []
     i = lo
     while i < hi:
@@ -52,7 +58,9 @@ def _scan_prose(text: str, lo: int, hi: int) -> list[Payload]:
             break
         j = min(starts)
         try:
-            value, end = _DECODER.raw_decode(text, j)
+            value, end = raw_decode(text, j)
+        except JsonLimitError:
+            raise
         except json.JSONDecodeError:
             i = j + 1
             continue
@@ -72,17 +80,28 @@ def extract(text: str) -> Payload | Diagnostic:
         return diag("FAM002", "the plan is empty text; expected a JSON plan").at(1, 1)
     if stripped[0] in "{[":
         try:
-            value, end = _DECODER.raw_decode(text, lead)
+            value, end = raw_decode(text, lead)
         except json.JSONDecodeError as exc:
             return _syntax_error(text, exc, 0)
         rest = text[end:].strip()
         if not rest:
             return Payload(value, lead)
-        more = _scan_prose(text, end, len(text))
+        try:
+            more = _scan_prose(text, end, len(text))
+        except JsonLimitError as exc:
+            return _syntax_error(text, exc, 0)
         if more:
             line, column = line_column(text, more[0].start)
             return diag("FAM003", "found more than one JSON payload; expected exactly one plan").at(line, column)
         return Payload(value, lead)
+    try:
+        return _fenced_or_prose(text)
+    except JsonLimitError as exc:
+        return _syntax_error(text, exc, 0)
+
+
+def _fenced_or_prose(text: str) -> Payload | Diagnostic:
+    """The payload of text that does not start with JSON: in code fences, else in the prose."""
     payloads: list[Payload] = []
     for m in _FENCE.finditer(text):
         body = m.group(2)
@@ -90,7 +109,7 @@ def extract(text: str) -> Payload | Diagnostic:
         if not body.strip() or body.lstrip()[0] not in "{[":
             continue
         try:
-            value, end = _DECODER.raw_decode(text, m.start(2) + inner)
+            value, end = raw_decode(text, m.start(2) + inner)
         except json.JSONDecodeError as exc:
             return _syntax_error(text, exc, 0)
         if _plan_like(value):

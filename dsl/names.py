@@ -12,7 +12,7 @@ import difflib
 import functools
 import re
 
-_KEY = re.compile(r"[^a-z0-9]")
+_KEY = re.compile(r"[^a-z0-9]+")
 
 #: Folded name -> canonical action.
 ALIASES: dict[str, str] = {
@@ -35,10 +35,18 @@ ALIASES: dict[str, str] = {
 PAPER_AXES: dict[str, str] = {"x": "up", "y": "right", "z": "forward"}
 
 
+#: Names longer than this are no action name: not memoised, no "did you mean" (difflib is quadratic in length).
+LONGEST_NAME = 64
+
+
 @functools.lru_cache(maxsize=4096)
-def fold(name: str) -> str:
-    """Lower case with everything but letters and digits removed (memoised: the same few keys recur)."""
+def _fold_short(name: str) -> str:
     return _KEY.sub("", name.lower())
+
+
+def fold(name: str) -> str:
+    """Lower case with everything but letters and digits removed (memoised for short names: the same few keys recur)."""
+    return _fold_short(name) if len(name) <= LONGEST_NAME else _KEY.sub("", name.lower())
 
 
 def canonical_action(name: str) -> str | None:
@@ -56,6 +64,8 @@ def paper_axis(name: str) -> str | None:
 
 def suggest(name: str) -> str | None:
     """The closest known action name, for a "did you mean" hint."""
+    if len(name) > LONGEST_NAME:
+        return None
     canon = sorted(set(ALIASES.values()))
     match = difflib.get_close_matches(fold(name), [fold(c) for c in canon] + list(ALIASES), n=1, cutoff=0.6)
     return ALIASES.get(match[0]) if match else None

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from .json_limits import loads
 from .jsonpos import Locator, join, line_column
 from .scene import Scene
 
@@ -18,7 +19,7 @@ class SceneError(ValueError):
 def load_scene_text(text: str, name: str = "<scene>") -> Scene:
     """Parse and validate scene JSON text; raise :class:`SceneError` saying where it is wrong."""
     try:
-        value = json.loads(text)
+        value = loads(text)
     except json.JSONDecodeError as exc:
         line, col = line_column(text, exc.pos)
         raise SceneError(f"{name}:{line}:{col}: invalid JSON: {exc.msg}") from None

@@ -16,6 +16,7 @@ from famhri_rt.gaze.words import Word
 
 from .backend import AgentRequest, Backend
 from .command_answer import Grounder, read_analysis
+from .command_input import MAX_WORDS
 from .contracts import CallRecord, CommandOutcome, CommandRequest, SpokenWord
 
 #: Calls to the backend for one command, the first included (as for the planning agent).
@@ -42,6 +43,9 @@ class CommandAgent:
         previous: str | None = None
         error = "no call was made"
         categories = request.scene_categories()
+        if len(request.words) > MAX_WORDS:
+            return CommandOutcome(analysis=None, attempts=0, error=f"the command has {len(request.words)} words; at most "
+                                  f"{MAX_WORDS} are read", latency_ms=(time.perf_counter() - t0) * 1e3)
         for attempt in range(1, self.max_calls + 1):
             answer = self.backend.answer(AgentRequest("command", request, attempt, feedback, previous))
             calls.append(answer.record)

@@ -18,9 +18,9 @@ import json
 import sys
 from typing import IO, Any
 
-from pydantic import ValidationError
-
 from famhri_rt.agents import CommandAgent, CommandOutcome, SpokenWord, request_of
+from famhri_rt.agents.backend import Backend
+from famhri_rt.agents.command_input import CommandInputError, read_command_line
 from famhri_rt.agents.errors import AgentError
 from famhri_rt.agents.text_words import words_from_text
 from famhri_rt.gaze.errors import GazeFormatError
@@ -58,25 +58,18 @@ def _table(outcome: CommandOutcome, out: IO[str]) -> None:
     out.write(f"({len(outcome.analysis.targets)} targets, {outcome.latency_ms:.1f} ms)\n")
 
 
-def _line_words(text: str) -> list[SpokenWord]:
-    data = json.loads(text)
-    if not isinstance(data, dict):
-        raise ValueError("expected an object {\"text\", \"words\"}")
-    if data.get("words") is not None:
-        if not isinstance(data["words"], list):
-            raise ValueError("'words' must be a list of {word, start, end}")
-        return [SpokenWord.model_validate(w) for w in data["words"]]
-    if not isinstance(data.get("text"), str) or not data["text"].strip():
-        raise ValueError("needs 'words' or a non-empty 'text'")
-    return words_from_text(data["text"])
+def _lines(stdin: IO[Any]) -> Any:
+    """Input lines as bytes when the stream has them (each decoded on its own), else as text."""
+    return getattr(stdin, "buffer", stdin)
 
 
-def run(args: argparse.Namespace, stdin: IO[str] | None = None, stdout: IO[str] | None = None) -> int:
-    """Run the command agent as the options say; returns the exit status."""
+def run(args: argparse.Namespace, stdin: IO[str] | None = None, stdout: IO[str] | None = None,
+        backend: Backend | None = None) -> int:
+    """Run the command agent as the options say (``backend``: an already-built one); returns the exit status."""
     stdin, stdout = stdin or sys.stdin, stdout or sys.stdout
     categories = [c.strip() for c in args.categories.split(",") if c.strip()] if args.categories else None
     try:
-        backend = backend_from(args)
+        backend = backend or backend_from(args)
         if args.words:
             single: list[SpokenWord] | None = [SpokenWord.of(w) for w in read_words(args.words)]
         elif args.text is not None:
@@ -98,18 +91,15 @@ def run(args: argparse.Namespace, stdin: IO[str] | None = None, stdout: IO[str] 
             _table(outcome, stdout)
         return 0 if outcome.ok else 1
     failed = False
-    for n, line in enumerate(stdin, 1):
+    for n, line in enumerate(_lines(stdin), 1):
         if not line.strip():
             continue
         try:
-            words = _line_words(line)
-            outcome = agent.analyse(request_of(words, categories))
-            result = outcome_json(outcome, backend.name)
-        except json.JSONDecodeError as exc:
-            result = {"error": f"line {n}: invalid JSON: {exc.msg} at column {exc.colno}"}
-        except (ValueError, ValidationError) as exc:
-            msg = exc.errors()[0]["msg"] if isinstance(exc, ValidationError) else str(exc)
-            result = {"error": f"line {n}: {msg}"}
+            words = read_command_line(line, n)
+        except CommandInputError as exc:
+            result: dict[str, Any] = {"error": str(exc)}
+        else:
+            result = outcome_json(agent.analyse(request_of(words, categories)), backend.name)
         failed |= "error" in result
         stdout.write(json.dumps(result) + "\n")
         stdout.flush()

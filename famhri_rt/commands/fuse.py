@@ -19,6 +19,7 @@ import json
 import sys
 from typing import IO, Any
 
+from famhri_rt.dsl import json_limits
 from famhri_rt.fusion import DEFAULT_METHOD, FusionParams, InputError, method_names, resolve
 from famhri_rt.fusion.case import parse_case
 
@@ -46,11 +47,9 @@ def fuse_line(text: str, line_no: int, method: str, params: FusionParams) -> dic
     """Decision (or error) for one input line, as a JSON-ready dict. Never raises."""
     try:
         try:
-            data = json.loads(text)
-        except json.JSONDecodeError as err:
+            data = json_limits.loads(text)
+        except json.JSONDecodeError as err:  # bad syntax, or nested deeper than json_limits.MAX_DEPTH
             raise InputError(f"invalid JSON: {err.msg} at column {err.colno}") from None
-        except RecursionError:
-            raise InputError("invalid JSON: nested too deeply") from None
         case = parse_case(data)
         decision = resolve(case.gaze, case.candidates, method, params.with_scale(case.px_per_cm),
                            widened=case.widened, rejected=case.rejected)

@@ -46,24 +46,36 @@ class CsvTable:
         return out
 
     def ints(self, column: str) -> list[int]:
-        """The column as integers (a float spelling of an integer, ``"12.0"``, is accepted)."""
+        """The column as 64-bit integers (a float spelling of an integer, ``"12.0"``, is accepted)."""
         i = self.index(column)
         out: list[int] = []
         for row, line in zip(self.rows, self.lines):
             text = row[i].strip()
             try:
-                out.append(int(text))
-            except ValueError:
+                value: int | float = int(text)
+            except ValueError:  # "12.0", or too many digits for int()
                 value = parse_float(text, self.path, line, column)
                 if not value.is_integer():
-                    raise GazeFormatError(self.path, line, f"column {column!r}: expected an integer, got {text!r}") from None
-                out.append(int(value))
+                    raise GazeFormatError(self.path, line, f"column {column!r}: expected an integer, got {_short(text)}") from None
+            if not INT64_MIN <= value <= INT64_MAX:
+                raise GazeFormatError(self.path, line, f"column {column!r}: {_short(text)} is outside the 64-bit integer range")
+            out.append(int(value))
         return out
 
     def strings(self, column: str) -> list[str]:
         """The column's raw text."""
         i = self.index(column)
         return [row[i] for row in self.rows]
+
+
+#: Range of the integer columns (timestamps in us or ns are int64 everywhere downstream).
+INT64_MIN, INT64_MAX = -(2**63), 2**63 - 1
+
+
+def _short(text: str, limit: int = 40) -> str:
+    """``repr(text)``, cut to ``limit`` characters (a 5,000-digit field stays readable in a message)."""
+    r = repr(text)
+    return r if len(r) <= limit else r[: limit - 4] + "...'"
 
 
 def parse_float(text: str, path: str, line: int, column: str, *, allow_empty: bool = False) -> float:
@@ -76,7 +88,7 @@ def parse_float(text: str, path: str, line: int, column: str, *, allow_empty: bo
     try:
         return float(text)
     except ValueError:
-        raise GazeFormatError(path, line, f"column {column!r}: not a number: {text!r}") from None
+        raise GazeFormatError(path, line, f"column {column!r}: not a number: {_short(text)}") from None
 
 
 def read_csv_table(path: str | Path, required: Sequence[str] = (), *, what: str = "CSV file") -> CsvTable:

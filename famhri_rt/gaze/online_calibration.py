@@ -33,6 +33,8 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from famhri_rt.dsl import json_limits
+
 from . import pinhole
 from .camera import ARIA_RGB_BINNED, ARIA_RGB_FULL, CameraCalibration, aria_rgb_to_binned, rescale
 from .errors import CalibrationError, GazeFormatError
@@ -64,15 +66,17 @@ def read_online_calibration(path: str | Path) -> list[CalibrationRecord]:
     """Read an MPS online-calibration JSONL file; records sorted by time."""
     p = str(path)
     try:
-        text = Path(p).read_text(encoding="utf-8")
+        text = Path(p).read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise GazeFormatError(p, None, f"cannot read online calibration: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise GazeFormatError(p, None, f"not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
     records: list[CalibrationRecord] = []
     for n, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
         try:
-            obj = json.loads(line)
+            obj = json_limits.loads(line)
         except json.JSONDecodeError as exc:
             raise GazeFormatError(p, n, f"not valid JSON ({exc.msg} at column {exc.colno})") from None
         records.append(_record(p, n, obj))
@@ -118,7 +122,7 @@ def _camera(path: str, line: int, i: int, cam: object, size: object) -> CameraCa
             width, height = DEFAULT_SIZES.get(label, DEFAULT_SIZE)
         else:
             width, height = (int(v) for v in size)  # type: ignore[union-attr]
-    except (KeyError, TypeError, ValueError) as exc:
+    except (KeyError, TypeError, ValueError, OverflowError) as exc:  # OverflowError: an integer beyond float range
         raise GazeFormatError(path, line, f"{where}: malformed calibration ({type(exc).__name__}: {exc})") from None
     if name in _FISHEYE624_NAMES:
         model, n_params, max_angle = "fisheye624", 15, MAX_ANGLE_RAD.get(label, DEFAULT_MAX_ANGLE_RAD)
@@ -132,6 +136,9 @@ def _camera(path: str, line: int, i: int, cam: object, size: object) -> CameraCa
     if params.shape != (n_params,) or trans.shape != (3,) or quat.shape != (4,) or not np.all(np.isfinite(params)):
         raise GazeFormatError(path, line, f"{where}: expected {n_params} {name} projection params, a 3-vector "
                                           "and a quaternion")
+    if not (np.all(np.isfinite(trans)) and np.all(np.isfinite(quat)) and np.linalg.norm(quat) > 1e-9):
+        raise GazeFormatError(path, line, f"{where}: T_Device_Camera needs a finite translation and a non-zero "
+                                          "finite quaternion")
     if width <= 0 or height <= 0:
         raise GazeFormatError(path, line, f"{where}: image size {width}x{height} must be positive")
     T = make_pose(quat_to_rot(quat), trans)

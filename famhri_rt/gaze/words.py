@@ -24,6 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from famhri_rt.dsl import json_limits
+
 from .csv_table import parse_float, read_csv_table
 from .errors import GazeFormatError
 
@@ -83,10 +85,12 @@ def read_whisper_json(path: str | Path) -> list[Word]:
     """faster-whisper output saved as JSON (segments with word timestamps)."""
     p = str(path)
     try:
-        text = Path(p).read_text(encoding="utf-8")
-        data = json.loads(text)
+        text = Path(p).read_text(encoding="utf-8-sig")
+        data = json_limits.loads(text)
     except OSError as exc:
         raise GazeFormatError(p, None, f"cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise GazeFormatError(p, None, f"not a UTF-8 text file ({exc.reason} at byte {exc.start})") from None
     except json.JSONDecodeError as exc:
         raise GazeFormatError(p, exc.lineno, f"not valid JSON ({exc.msg})") from None
     segments = data.get("segments") if isinstance(data, dict) else data
@@ -112,7 +116,7 @@ def _segment_words(path: str, line: int | None, i: int, seg: Any) -> list[Word]:
             raw, start, end = str(w["word"]), float(w["start"]), float(w["end"])
             prob = w.get("probability")
             conf = None if prob is None else float(prob)
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, OverflowError) as exc:  # OverflowError: an integer beyond float range
             raise GazeFormatError(path, line, f"segment {i}, word {j}: needs word/start/end numbers ({exc})") from None
         out.append(_word(path, line, raw, start, end, conf, where=f"segment {i}, word {j}: "))
     return out
@@ -120,7 +124,6 @@ def _segment_words(path: str, line: int | None, i: int, seg: Any) -> list[Word]:
 
 def _element_lines(text: str, top_level_list: bool) -> list[int]:
     """1-based line of each segment object, by decoding the segment list element by element."""
-    dec = json.JSONDecoder()
     start = text.find("[") if top_level_list else text.find("[", max(text.find('"segments"'), 0))
     lines: list[int] = []
     pos = start + 1
@@ -131,7 +134,7 @@ def _element_lines(text: str, top_level_list: bool) -> list[int]:
             break
         lines.append(text.count("\n", 0, pos) + 1)
         try:
-            _, pos = dec.raw_decode(text, pos)
+            _, pos = json_limits.raw_decode(text, pos)
         except json.JSONDecodeError:
             break
     return lines
@@ -147,6 +150,8 @@ def read_words(path: str | Path) -> list[Word]:
             first = f.readline()
     except OSError as exc:
         raise GazeFormatError(p, None, f"cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise GazeFormatError(p, 1, f"not a UTF-8 text file ({exc.reason})") from None
     if "startTime_ns" in first:
         return read_aea_speech(p)
     return read_words_csv(p)

@@ -1,0 +1,20 @@
+"""The fuzz targets, one module per family; importing this package registers them all.
+
+| module | targets |
+|---|---|
+| :mod:`.plans` | ``plan``, ``lint``, ``scene`` |
+| :mod:`.fuse` | ``fuse`` |
+| :mod:`.gaze` | ``words_whisper``, ``words_csv``, ``words_aea``, ``eye_gaze``, ``trajectory``, ``online_calibration``, ``recording`` |
+| :mod:`.agents` | ``command``, ``command_answer`` |
+
+Where new readers of outside data go: a module here that builds a
+:class:`~famhri_rt.fuzz.target.Target` and calls ``register``, and an import
+below. The daemon's HTTP request bodies (``famhri serve``) belong in a
+``daemon.py`` here once ``famhri_rt/daemon`` exists: feed each body to the
+handler's own validation, count its documented 4xx answer as an error and
+anything else raised as a traceback.
+"""
+
+from __future__ import annotations
+
+from . import agents, fuse, gaze, plans  # noqa: F401  (each registers its targets)
