@@ -51,10 +51,15 @@ from famhri_rt.kinematics.so3 import log3
 
 @dataclass(frozen=True)
 class NewtonSettings:
-    """Iteration limits of the Gauss-Newton solve (steps rad, ``accept`` a fraction of the IK's tolerances)."""
+    """Iteration limits of the Gauss-Newton solve (steps rad, ``accept`` a fraction of the IK's tolerances).
+
+    ``max_step``: short steps keep the path close to a continuous descent from the seed. Over the
+    1564 poses of the appendix plans on 20 seeds, 0.5 rad let 20 paths meet a bound (each then costs
+    an IPOPT solve), 0.2 rad 4, 0.15 rad 2, for 7.5, 8.7 and 9.5 iterations on average.
+    """
 
     max_iter: int = 60
-    max_step: float = 0.5
+    max_step: float = 0.15
     step_tol: float = 1e-8
     noise: float = 1e-14
     max_halvings: int = 30

@@ -10,16 +10,20 @@ margin), seeded from the previous solution and the ready pose. Findings:
 - FAM403: a ``rotate`` would take the wrist (joint 7) beyond its range;
 - FAM404: the step cannot be turned into motion (e.g. no free spot for a swap).
 
-Two paths, one verdict. ``exact=True`` is the reference: every solve is
-IPOPT's (:class:`~famhri_rt.kinematics.ik.PandaIK`), cold from its seed. The
-default fast path runs the same seed sequence through
+Two walks, one verdict. ``exact=True`` is the reference, the algorithm as it
+was: every pose solved cold by IPOPT (:class:`~famhri_rt.kinematics.ik.PandaIK`)
+from each seed in turn. The default walk runs the same seed sequence through
 :class:`~famhri_rt.ik.pose_ik.FastPoseIK` (a Gauss-Newton solve of the same
-cost, taken only when certain, else IPOPT for that seed). A pose it accepts
-is a genuine solution of the same problem near the same seed (within about
-1e-5 rad of IPOPT's), so the walk carries on from the same configuration.
-Whenever the fast path would *refuse* a pose (no solution, or none above the
-table), the pose is solved again on the exact path and that decides: every
-refusal, its code, its step and its message come from the exact test.
+cost, taken only when certain, else IPOPT for that seed). As long as it
+accepts every step, the plan is accepted. At the first step it would refuse,
+the plan is walked again from its first step by the exact walk, whose findings
+are the verdict (for that step and every earlier one); the rest of the plan
+stays on the exact walk. So every refusal, its code, step, pointer and message
+is the old algorithm's on the same plan. The walks can part only where the old
+one failed to find a solution that exists (IPOPT's iterates wander to another
+minimum, or to a bound, on about 1 pose in 500 of the appendix plans):
+there the fast walk accepts a genuine solution within the limits and above the
+table.
 
 ``solutions`` lists the :class:`~famhri_rt.skills.kinematic_solution.KinematicSolution`
 of the last plan checked, for reuse (``solution_for(segment)``).
@@ -39,7 +43,7 @@ from famhri_rt.dsl.primitives import Plan, Rotate
 from famhri_rt.dsl.resolve import resolve_step
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import PlanState
-from famhri_rt.ik.pose_ik import FastPoseIK
+from famhri_rt.ik.pose_ik import NEWTON_STATUS, FastPoseIK
 from famhri_rt.kinematics.ik import IKResult, PandaIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.robot import READY_Q
@@ -84,6 +88,19 @@ class ReachabilityCheck:
     def check_step(self, ctx: StepContext) -> Iterable[Finding]:
         if ctx.index == 0:
             self._reset()
+            self._contexts: list[StepContext] = []
+            self._walk: PandaIK | FastPoseIK = self.fast if self.fast is not None else self.ik
+        self._contexts.append(ctx)
+        findings = list(self._step(ctx, self._walk))
+        if not findings or self._walk is self.ik:
+            return findings
+        # The fast walk would refuse: the exact walk decides, from the first step of the plan.
+        self._walk = self.ik
+        self._reset()
+        return [f for c in self._contexts for f in self._step(c, self.ik)]
+
+    def _step(self, ctx: StepContext, ik: PandaIK | FastPoseIK) -> Iterable[Finding]:
+        """One step of the walk with the solver ``ik``: its findings; on acceptance the state moves on."""
         scene = ctx.scene
         assert scene is not None
         if resolve_step(ctx.step, scene)[1]:
@@ -104,7 +121,7 @@ class ReachabilityCheck:
                     yield Finding(FAM403, f"rotate by {ctx.step.degrees:g} degrees turns joint 7 from {self.q[6]:.2f} to {q7:.2f} rad, beyond its range [{PANDA.q_min[6]:.4f}, {PANDA.q_max[6]:.4f}]", ctx.index, "degrees")
                     return
                 seeds = [np.concatenate([self.q[:6], [q7]]), *seeds]
-            r, low, solver = self._solve(seg.position, seg.rotation, seeds, scene.table_height)
+            r, low = self._solve_clear(seg.position, seg.rotation, seeds, scene.table_height, ik)
             p = seg.position
             where = f"({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f}) m"
             if not r.success:
@@ -117,20 +134,12 @@ class ReachabilityCheck:
                 yield Finding(FAM402, f"at the {seg.name} pose at {where} the arm reaches {scene.table_height - low:.3f} m below the table top in every IK solution found", ctx.index)
                 return
             self.q, self.pos, self.rot = r.q, seg.position, seg.rotation
+            solver = "newton" if r.status == NEWTON_STATUS else "ipopt"
             self.solutions.append(KinematicSolution(ctx.index, seg.name, seg.position, seg.rotation, r.q, solver))
 
     def solution_for(self, seg: Segment) -> np.ndarray | None:
         """The joint solution (rad) this pass accepted for the move segment ``seg`` of the last plan, or ``None``."""
         return solution_for(self.solutions, seg)
-
-    def _solve(self, p: np.ndarray, R: np.ndarray, seeds: list[np.ndarray], table: float) -> tuple[IKResult, float, str]:
-        """The fast walk when it accepts the pose; otherwise (and always with ``exact``) the exact walk decides."""
-        if self.fast is not None:
-            r, low = self._solve_clear(p, R, seeds, table, self.fast)
-            if r.success and low >= table:
-                return r, low, "fast"
-        r, low = self._solve_clear(p, R, seeds, table, self.ik)
-        return r, low, "exact"
 
     def _solve_clear(self, p: np.ndarray, R: np.ndarray, seeds: list[np.ndarray], table: float,
                      ik: PandaIK | FastPoseIK) -> tuple[IKResult, float]:
