@@ -4,10 +4,12 @@ For each case the appendix command runs with the tracking monitor disarmed
 (bound = infinity) while a hook records, every tick, the joint tracking error
 ``e_k = max_j |q_measured - q_commanded|`` (rad). Printed per case: the largest
 ``e_k`` and the largest value that persisted ``N`` ticks in a row (the largest
-running minimum over ``N`` ticks) for N = 3, 5, 10, so a bound with a
-persistence can be read off: no false alarm needs ``bound > persisted(N)``
-of every normal case, detection needs ``persisted(N) > bound`` of every
-faulty one. This is how ``famhri_rt.safety.tracking``'s bound was chosen.
+running minimum over ``N`` ticks) for N = 3, 5, 10, and the largest
+``max_j |f_j|`` of the per-joint error low-passed with the monitor's time
+constant (``f += (dt / tau) (e - f)``, ``ema``), the quantity the monitor
+bounds: no false alarm needs ``bound > ema`` of every normal case, detection
+needs ``ema > bound`` of every faulty one. This is how
+``famhri_rt.safety.tracking``'s bound was chosen.
 
     python benchmarks/measure_tracking.py [--cases normal,noise,push10,...] [--seed 1] [--json]
 """
@@ -35,6 +37,7 @@ from famhri_rt.sim.executor_channels import SimChannels  # noqa: E402
 from famhri_rt.sim.world import build_world  # noqa: E402
 
 PERSIST = (1, 3, 5, 10)
+TRACKING_DT, TRACKING_TAU = 0.001, 0.005
 
 
 def _persisted(e: np.ndarray, n: int) -> float:
@@ -57,12 +60,12 @@ def run_case(command: str, seed: int, fault: str) -> dict[str, object]:
     ex = Executor(backend, ch, ch, ch, cfg)  # type: ignore[arg-type]
     scene = ch.latest()
     plan = analyse(json.dumps(COMMANDS[command][1](scene)), scene).plan
-    errors: list[float] = []
+    errors: list[np.ndarray] = []
     state: dict[str, int] = {}
     action = _action(world, backend, fault)
 
     def hook(k: int) -> None:
-        errors.append(float(np.max(np.abs(ex.measured.q - ex.last.command.q))))
+        errors.append(ex.measured.q - ex.last.command.q)
         seg = ex.segment
         if "start" not in state and seg is not None and seg.name in ("carry", "lift") and ex.ctrl.reference.state.v @ ex.ctrl.reference.state.v > 0.005:
             state["start"] = k
@@ -70,16 +73,26 @@ def run_case(command: str, seed: int, fault: str) -> dict[str, object]:
         if state.get("start") is not None and "end" not in state and k >= state["start"] + 200 and fault.startswith("push"):
             state["end"] = k
             action(False)
+        if fault not in ("normal", "noise") and state.get("start") is not None and k == state["start"] + 1000:
+            ex.request_stop("measured 1 s after the injection")  # what follows adds nothing
 
     ex.on_tick.append(hook)
     t0 = time.perf_counter()
     res = ex.run(plan)
-    e = np.asarray(errors)
+    signed = np.asarray(errors).reshape(-1, 7)
+    e = np.abs(signed).max(axis=1)
     out: dict[str, object] = {"command": command, "seed": seed, "fault": fault, "completed": res.completed,
                               "faults": [f.code for f in res.faults], "wall_s": round(time.perf_counter() - t0, 1),
                               "injected_tick": state.get("start")}
     for n in PERSIST:
         out[f"e{n}_mrad"] = round(1e3 * _persisted(e, n), 3)
+    f, alpha, worst, joint = np.zeros(7), TRACKING_DT / TRACKING_TAU, 0.0, 0
+    for row in signed:
+        f += alpha * (row - f)
+        m = float(np.max(np.abs(f)))
+        if m > worst:
+            worst, joint = m, int(np.argmax(np.abs(f))) + 1
+    out["ema_mrad"], out["ema_joint"] = round(1e3 * worst, 3), joint
     return out
 
 
@@ -126,7 +139,7 @@ def main() -> int:
     else:
         for r in rows:
             print(f"{r['fault']:>18} {r['command']:>18}  " + "  ".join(f"e{n}={r[f'e{n}_mrad']:.2f}" for n in PERSIST)
-                  + f"  mrad  {r['faults']}")
+                  + f"  ema={r['ema_mrad']:.2f} (joint {r['ema_joint']})  mrad  {r['faults']}")
     return 0
 
 

@@ -1,17 +1,21 @@
 """Tracking error: the measured joints against the command, every tick.
 
 The loop commands ``q_c`` (rad) at tick ``k``, the backend steps, and the
-measured ``q_m`` comes back. The joint tracking error is
+measured ``q_m`` comes back. The per-joint error ``e_k = q_m - q_c`` is
+low-passed with time constant ``tau`` (s) at the period ``dt`` (s),
 
-    e_k = max_j |q_m,j - q_c,j|        (rad)
+    f_k = f_{k-1} + (dt / tau) (e_k - f_{k-1})
 
-A drive that cannot follow (a weak joint, a heavy push), a sensor that lies
-(a bias) or a frozen reading all make ``e_k`` grow; sensor noise and the
-servo's normal lag do not make it persist. The monitor raises FLT522 once
-``e_k > bound`` on ``persistence`` consecutive ticks (the bound and its
-measurement are in docs/codes.md and docs/sim.md); a non-finite reading is
-FLT522 at once. The fault carries the joint (1-based), the error and the
-bound of the tick that tripped it, and the largest error of the run so far.
+and FLT522 is raised when ``max_j |f_k,j| > bound`` (rad). The filter is the
+persistence: a single noisy reading moves ``f`` by only ``dt / tau`` of
+itself (sensor noise of standard deviation ``s`` leaves ``f`` with about
+``s sqrt(dt / (2 tau))``, a third of ``s`` at ``tau`` = 5 ms), while an
+error that lasts (a weak drive, a heavy push, a biased sensor) reaches
+``1 - (1 - dt/tau)^n`` of itself after ``n`` ticks: a 0.05 rad bias trips the
+8 mrad bound on the first tick, a 12 mrad push error within 10 ticks. How
+the bound was measured is in docs/codes.md and docs/sim.md. A non-finite
+reading is FLT522 at once. The fault carries the joint (1-based), the
+filtered and the raw error of that joint, and the bound.
 """
 
 from __future__ import annotations
@@ -23,38 +27,46 @@ import numpy as np
 
 from famhri_rt.safety.faults import FLT522_TRACKING_ERROR, Fault
 
-#: Default bound (rad) on ``max_j |q_m - q_c|`` and the ticks it must be exceeded in a row.
-TRACKING_BOUND: float = 0.012
-TRACKING_PERSISTENCE: int = 5
+#: Default bound (rad) on the low-passed ``max_j |q_m - q_c|``, and the filter's time constant (s).
+TRACKING_BOUND: float = 0.008
+TRACKING_TAU: float = 0.005
 
 
 @dataclass
 class TrackingMonitor:
-    """FLT522 when ``max_j |q_m - q_c| > bound`` (rad) for ``persistence`` ticks in a row."""
+    """FLT522 when the low-passed joint error ``max_j |f_j|`` exceeds ``bound`` (rad)."""
 
     bound: float = TRACKING_BOUND
-    persistence: int = TRACKING_PERSISTENCE
-    over: int = 0
+    tau: float = TRACKING_TAU
+    dt: float = 0.001
     worst: float = 0.0
+    _f: np.ndarray = field(default_factory=lambda: np.zeros(7), repr=False)
     _e: np.ndarray = field(default_factory=lambda: np.zeros(7), repr=False)
 
+    def __post_init__(self) -> None:
+        self._alpha = min(1.0, self.dt / self.tau) if self.tau > 0 else 1.0
+
+    @property
+    def filtered(self) -> np.ndarray:
+        """The low-passed signed error per joint (rad)."""
+        return self._f
+
     def check(self, tick: int, q_commanded: np.ndarray, q_measured: np.ndarray) -> Fault | None:
-        """The fault of this tick, or ``None``; updates the persistence count and the worst error."""
-        e = self._e
+        """The fault of this tick, or ``None``; updates the filter and the worst filtered error."""
+        e, f = self._e, self._f
         np.subtract(q_measured, q_commanded, out=e)
-        np.abs(e, out=e)
-        err = float(e.max())
+        e -= f
+        e *= self._alpha
+        f += e
+        err = float(np.abs(f).max())
         if not math.isfinite(err):
             return Fault(FLT522_TRACKING_ERROR, tick, {"finite": 0.0, "bound_rad": self.bound},
                          "the measured joint state is not finite")
         if err > self.worst:
             self.worst = err
         if err <= self.bound:
-            self.over = 0
             return None
-        self.over += 1
-        if self.over < self.persistence:
-            return None
-        j = int(e.argmax())
-        return Fault(FLT522_TRACKING_ERROR, tick, {"joint": j + 1.0, "error_rad": err, "bound_rad": self.bound,
-                                                   "ticks_over": float(self.over), "worst_rad": self.worst})
+        j = int(np.abs(f).argmax())
+        raw = float(q_measured[j] - q_commanded[j])
+        return Fault(FLT522_TRACKING_ERROR, tick, {"joint": j + 1.0, "filtered_rad": float(f[j]), "error_rad": raw,
+                                                   "bound_rad": self.bound})

@@ -10,7 +10,7 @@ from famhri_rt.motion.limits import MotionLimits
 from famhri_rt.safety.lost_object import OFFSET_MARGIN, WIDTH_MARGIN
 from famhri_rt.safety.stale_scene import SCENE_MAX_AGE
 from famhri_rt.safety.stale_sensor import MOTION_SPEED, STALE_TICKS
-from famhri_rt.safety.tracking import TRACKING_BOUND, TRACKING_PERSISTENCE
+from famhri_rt.safety.tracking import TRACKING_BOUND, TRACKING_TAU
 from famhri_rt.skills.config import SkillConfig
 
 
@@ -36,9 +36,9 @@ class ExecutorConfig:
     - ``blocked_distance``, ``blocked_lag`` (m): a move is blocked (FLT520) when a
       proxy is within ``d_safe + blocked_distance`` while the commanded TCP lags
       the reference by more than ``blocked_lag``;
-    - ``tracking_bound`` (rad), ``tracking_persistence`` (ticks): FLT522 when the
-      measured joints differ from the command by more than the bound on that
-      many ticks in a row (:mod:`famhri_rt.safety.tracking`);
+    - ``tracking_bound`` (rad), ``tracking_tau`` (s): FLT522 when the measured
+      joints differ from the command, low-passed with that time constant, by
+      more than the bound (:mod:`famhri_rt.safety.tracking`);
     - ``stale_ticks``, ``stale_motion_speed`` (rad/s): FLT523 when the measured
       ``q`` repeats exactly for that many ticks while a commanded joint speed
       exceeds the threshold (:mod:`famhri_rt.safety.stale_sensor`);
@@ -73,7 +73,7 @@ class ExecutorConfig:
     blocked_distance: float = 0.003
     blocked_lag: float = 0.005
     tracking_bound: float = TRACKING_BOUND
-    tracking_persistence: int = TRACKING_PERSISTENCE
+    tracking_tau: float = TRACKING_TAU
     stale_ticks: int = STALE_TICKS
     stale_motion_speed: float = MOTION_SPEED
     scene_max_age: float = SCENE_MAX_AGE

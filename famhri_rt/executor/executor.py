@@ -49,7 +49,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from famhri_rt.dsl.bind import bind_pixels
-from famhri_rt.dsl.primitives import Plan
+from famhri_rt.dsl.primitives import CloseGripper, Pick, Plan
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import ObjectPose, PlanState, initial_state
 from famhri_rt.collision.swept import SweptChecker
@@ -146,8 +146,8 @@ class Executor:
         """Stop the running plan: FLT521 with ``reason``, through the safe stop, within 2 ticks.
 
         Safe to call from any thread (and from an ``on_tick`` hook). Returns
-        True when a run is executing and will stop (or is already stopping
-        for this request); False when no run is executing (nothing to stop).
+        True when a run is executing: it will stop, or it is already in its
+        safe stop; False when no run is executing (nothing to stop).
         """
         return self._stop.request(reason, self.k)
 
@@ -171,7 +171,7 @@ class Executor:
         self.ctrl.inject = self.inject
         self.ctrl.gripper_width = st.gripper_width
         self.deadline = DeadlineMonitor(cfg.dt, cfg.paced, cfg.max_consecutive_misses, cfg.hard_bound)
-        self.tracking = TrackingMonitor(cfg.tracking_bound, cfg.tracking_persistence)
+        self.tracking = TrackingMonitor(cfg.tracking_bound, cfg.tracking_tau, cfg.dt)
         self.stale = StaleSensorMonitor(cfg.stale_ticks, cfg.stale_motion_speed)
         self.freshness = SceneFreshness(cfg.dt, cfg.scene_max_age)
         self.lost: LostObjectMonitor | None = None
@@ -182,6 +182,7 @@ class Executor:
         self.held: str | None = scene.gripper.holding if scene.gripper is not None else None
         self._scene = scene
         self.retargeted = []
+        self._picked_at: tuple[int, dict[str, tuple[float, float, float]]] | None = None
         result = ExecutionResult(False, 0, recorder=self.rec)
         sym = initial_state(scene)
         self.clock.start()
@@ -189,6 +190,7 @@ class Executor:
             for i in range(len(plan.steps)):
                 scene = self._poll_scene(depends=True)
                 sym = _refresh(sym, scene)
+                sym = self._repick_if_moved(plan, i, sym, scene)
                 segments, scene = self._run_step(plan, i, sym, scene)
                 sym = advance(plan, i, sym, scene, segments, cfg.skills.geometry)
                 result.steps_done = i + 1
@@ -196,7 +198,7 @@ class Executor:
             self._hold(cfg.settle_time)
             result.completed = True
         except _Stopped as stop:
-            self._stop.disarm()  # already stopping: a later request changes nothing
+            self._stop.stopping()  # a later request changes nothing: the arm is already stopping
             result.faults.append(stop.fault)
             result.stop, result.stop_violations = self._safe_stop(stop.fault)
         result.missed_deadlines = self.deadline.missed
@@ -211,6 +213,7 @@ class Executor:
         """
         segments = self._compile(plan, i, sym, scene)
         targets = step_targets(plan.steps[i], scene, sym.holding)
+        self._picked_at = (i, targets) if isinstance(plan.steps[i], Pick) and targets else None
         pending, retargets = list(segments), 0
         while pending:
             seg = pending.pop(0)
@@ -226,10 +229,25 @@ class Executor:
                     sym = _refresh(sym, scene)
                     segments = self._compile(plan, i, sym, scene, f"target {gone[0]} moved")
                     targets = step_targets(plan.steps[i], scene, sym.holding)
+                    if self._picked_at is not None:
+                        self._picked_at = (i, targets)
                     pending = list(segments)
                     continue
             self._run_segment(seg)
         return segments, scene
+
+    def _repick_if_moved(self, plan: Plan, i: int, sym: PlanState, scene: Scene) -> PlanState:
+        """Before the grasp of a pick: if the picked object moved since the pick ran, run the pick again."""
+        picked = self._picked_at
+        if not isinstance(plan.steps[i], CloseGripper) or picked is None or sym.picked is None or sym.holding is not None:
+            return sym
+        j, targets = picked
+        gone = moved(targets, scene)
+        if not gone:
+            return sym
+        self.retargeted.append((j, gone[0]))
+        segments, scene = self._run_step(plan, j, sym, scene)
+        return advance(plan, j, sym, scene, segments, self.cfg.skills.geometry)
 
     def _compile(self, plan: Plan, i: int, sym: PlanState, scene: Scene, why: str = "") -> list[Segment]:
         self.ctrl.set_scene(scene)

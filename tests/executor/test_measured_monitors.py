@@ -29,26 +29,31 @@ def test_new_codes_are_in_the_table_with_a_detail_line() -> None:
     assert "detail" not in F.Fault(F.FLT501_JOINT_POSITION, 1).to_json()
 
 
-def test_tracking_error_must_persist() -> None:
-    m = TrackingMonitor(bound=0.01, persistence=3)
+def test_tracking_error_must_last() -> None:
+    m = TrackingMonitor(bound=0.008, tau=0.005, dt=0.001)
     q = READY_Q.copy()
-    spike = q + np.array([0, 0, 0, 0.02, 0, 0, 0])
-    assert m.check(0, q, spike) is None and m.check(1, q, spike) is None
-    assert m.check(2, q, q) is None  # the spike ended: the count starts again
-    assert m.check(3, q, spike) is None and m.check(4, q, spike) is None
-    fault = m.check(5, q, spike)
-    assert fault is not None and fault.code == F.FLT522_TRACKING_ERROR
-    assert fault.values["joint"] == 4.0 and fault.values["error_rad"] == pytest.approx(0.02)
+    spike = q + np.array([0, 0, 0, 0.03, 0, 0, 0])
+    assert m.check(0, q, spike) is None  # one 30 mrad reading moves the filter by 6 mrad
+    for k in range(1, 30):
+        assert m.check(k, q, q) is None
+    fault = None
+    for k in range(30, 40):  # a lasting 12 mrad error trips it within 10 ticks
+        fault = fault or m.check(k, q, q + np.array([0, 0, 0.012, 0, 0, 0, 0]))
+    assert fault is not None and fault.code == F.FLT522_TRACKING_ERROR and fault.values["joint"] == 3.0
+    bias = TrackingMonitor(bound=0.008, tau=0.005, dt=0.001)
+    first = bias.check(0, q, q + np.array([0.05, 0, 0, 0, 0, 0, 0]))
+    assert first is not None and first.values["error_rad"] == pytest.approx(0.05)
 
 
-def test_tracking_error_ignores_noise_below_the_bound_and_flags_a_nan() -> None:
-    m = TrackingMonitor(bound=0.012, persistence=5)
+def test_tracking_error_ignores_noise_and_flags_a_nan() -> None:
+    m = TrackingMonitor(bound=0.008, tau=0.005, dt=0.001)
     rng = np.random.default_rng(3)
-    for k in range(20000):
-        assert m.check(k, READY_Q, READY_Q + rng.normal(0.0, 0.001, 7)) is None
+    for k in range(30000):  # 1 mrad noise on a 3 mrad lag
+        assert m.check(k, READY_Q, READY_Q + 0.003 + rng.normal(0.0, 0.001, 7)) is None
+    assert m.worst < 0.005  # the filter leaves a third of the noise: 3 + 1.6 mrad at most
     bad = READY_Q.copy()
     bad[2] = np.nan
-    fault = m.check(20001, READY_Q, bad)
+    fault = m.check(30001, READY_Q, bad)
     assert fault is not None and fault.code == F.FLT522_TRACKING_ERROR and fault.values["finite"] == 0.0
 
 
@@ -123,6 +128,9 @@ def test_stop_request_is_refused_when_idle_and_latched_once_from_any_thread() ->
         t.join()
     pending = r.pending()
     assert pending is not None and pending[0] == f"t{pending[1]}"  # exactly one request won, whole
+    r.arm()
+    r.stopping()
+    assert r.request("during another fault's stop", 5) and r.pending() is None
     r.disarm()
     assert not r.request("after", 9)
     r.arm()

@@ -19,12 +19,15 @@ from famhri_rt.dsl.analysis import analyse
 from famhri_rt.executor.executor import ExecutionResult, Executor
 from famhri_rt.motion.brake import BRAKE_TIME_BOUND
 from famhri_rt.safety.stale_sensor import STALE_TICKS
-from famhri_rt.safety.tracking import TRACKING_PERSISTENCE
 from famhri_rt.sim import faults, loop_faults
 from famhri_rt.sim.backend import MujocoPanda
 from famhri_rt.sim.executor_channels import SimChannels
 from famhri_rt.sim.world import build_world
 
+#: Pad friction that lets a held object slip out. The issue's 0.05 does not: the fingers squeeze with 70 N
+#: each, so 2 x 70 N x 0.05 = 7 N of friction holds the 0.8 N fruit (a run with 0.05 completes); below
+#: 0.8 / 140 = 0.006 the fruit's weight alone wins.
+SLIP_FRICTION = 0.002
 MOVE_UP = [{"action": "move", "offset": {"up": 0.15}}]
 AT = 300  # tick of the injection: the arm is moving up
 
@@ -103,7 +106,7 @@ def _drop(ex, world, backend, perception):  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize(("name", "setup", "code", "ticks"), [
     ("frozen sensor", _freeze, "FLT523", (AT + 1, AT + STALE_TICKS + 1)),
-    ("sensor bias 0.05 rad", _bias, "FLT522", (AT + 1, AT + TRACKING_PERSISTENCE + 1)),
+    ("sensor bias 0.05 rad", _bias, "FLT522", (AT + 1, AT + 2)),
     ("QP failure", lambda ex, *_: loop_faults.fail_qp(ex, AT), "FLT511", (AT, AT)),
     ("non-finite command", lambda ex, *_: loop_faults.non_finite_command(ex, AT), "FLT512", (AT, AT)),
     ("single overrun", lambda ex, *_: loop_faults.script_overrun(ex, "single", AT), "FLT508", (AT + 1, AT + 1)),
@@ -125,3 +128,52 @@ def test_sensor_noise_of_1_mrad_is_no_fault() -> None:
 
     ex, result, robot = _run(MOVE_UP, sensors=True, setup=setup)
     assert result.completed and result.faults == []
+
+
+def _move_target_at_approach(offset: tuple[float, float, float]):  # type: ignore[no-untyped-def]
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        done: list[int] = []
+
+        def hook(k: int) -> None:
+            seg = ex.segment
+            if not done and seg is not None and seg.step == 1 and seg.kind == "move":
+                p = world.data.xpos[world.objects["fruit_1"].body]
+                faults.move_object(world, "fruit_1", (float(p[0] + offset[0]), float(p[1] + offset[1]), float(p[2] + offset[2])))
+                done.append(k)
+        ex.on_tick.append(hook)
+    return setup
+
+
+@pytest.mark.slow
+def test_target_moved_5_cm_before_the_grasp_is_retargeted() -> None:
+    steps = [{"action": "open_gripper"}, {"action": "pick", "target": "fruit_1"}, {"action": "close_gripper"}]
+    ex, result, robot = _run(steps, setup=_move_target_at_approach((0.0, 0.05, 0.0)))
+    assert result.completed and result.faults == [], result.faults
+    assert ex.retargeted and ex.retargeted[0][1] == "fruit_1"
+    assert ex.held == "fruit_1"
+
+
+@pytest.mark.slow
+def test_target_moved_out_of_reach_is_refused() -> None:
+    steps = [{"action": "open_gripper"}, {"action": "pick", "target": "fruit_1"}, {"action": "close_gripper"}]
+    ex, result, robot = _run(steps, setup=_move_target_at_approach((0.6, 0.0, 0.0)))
+    assert [f.code for f in result.faults] in (["FLT519"], ["FLT517"]), result.faults
+    assert ex.retargeted
+    _assert_stopped_at_rest(robot, result)
+
+
+@pytest.mark.slow
+def test_pads_without_friction_during_a_carry_lose_the_object() -> None:
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        def hook(k: int) -> None:
+            seg = ex.segment
+            if seg is not None and seg.name == "carry":
+                faults.set_grip_friction(world, SLIP_FRICTION)
+        ex.on_tick.append(hook)
+
+    scene = SimChannels(build_world("S3", 1)).latest()
+    ex, result, robot = _run(COMMANDS["put_on_plate"][1](scene), scenario="S3", setup=setup)
+    assert [f.code for f in result.faults] == ["FLT524"], result.faults
+    fault = result.faults[0]
+    assert "fruit_1" in fault.detail and "last seen at" in fault.detail
+    _assert_stopped_at_rest(robot, result)
