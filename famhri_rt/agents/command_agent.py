@@ -43,9 +43,10 @@ class CommandAgent:
         previous: str | None = None
         error = "no call was made"
         categories = request.scene_categories()
-        if len(request.words) > MAX_WORDS:
-            return CommandOutcome(analysis=None, attempts=0, error=f"the command has {len(request.words)} words; at most "
-                                  f"{MAX_WORDS} are read", latency_ms=(time.perf_counter() - t0) * 1e3)
+        if not request.words or len(request.words) > MAX_WORDS:  # nothing to read, or no spoken command
+            n = len(request.words)
+            error = "the command has no words" if not n else f"the command has {n} words; at most {MAX_WORDS} are read"
+            return CommandOutcome(analysis=None, attempts=0, error=error, latency_ms=(time.perf_counter() - t0) * 1e3)
         for attempt in range(1, self.max_calls + 1):
             answer = self.backend.answer(AgentRequest("command", request, attempt, feedback, previous))
             calls.append(answer.record)

@@ -82,6 +82,8 @@ def read_command_line(raw: bytes | str, line: int) -> list[SpokenWord]:
     if words is not None:
         if not isinstance(words, list):
             raise CommandInputError(line, "must be a list of {word, start, end}", "words")
+        if not words:
+            raise CommandInputError(line, "the command has no words", "words")
         if len(words) > MAX_WORDS:
             raise CommandInputError(line, f"{len(words)} words; at most {MAX_WORDS}", "words")
         return [_word(line, k, w) for k, w in enumerate(words)]

@@ -50,7 +50,10 @@ def _number(v: Any, where: str, allow_missing: bool = False) -> float | None:
         return None
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise InputError(f"expected a number, got {type(v).__name__}", where=where)
-    x = float(v)
+    try:
+        x = float(v)
+    except OverflowError:  # an integer beyond the float range: as infinite as 1e999
+        x = math.inf if v > 0 else -math.inf
     if math.isnan(x) or math.isinf(x):
         if allow_missing:
             return None

@@ -38,7 +38,6 @@ from famhri_rt.dsl import json_limits
 from . import pinhole
 from .camera import ARIA_RGB_BINNED, ARIA_RGB_FULL, CameraCalibration, aria_rgb_to_binned, rescale
 from .errors import CalibrationError, GazeFormatError
-from .se3 import make_pose, quat_to_rot
 
 RGB_LABEL = "camera-rgb"
 _FISHEYE624_NAMES = {"FisheyeRadTanThinPrism", "Fisheye624", "FISHEYE624"}
@@ -107,6 +106,21 @@ def _record(path: str, line: int, obj: object) -> CalibrationRecord:
     return CalibrationRecord(t_us=int(t), line=line, cameras=cameras)
 
 
+def _pose(q_xyzw: NDArray[np.float64], t: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``T_device_camera`` (4, 4) from one quaternion (x, y, z, w; normalised here) and translation (m).
+
+    The matrix of :func:`.se3.quat_to_rot`, written for one quaternion in plain floats: a file holds
+    thousands of cameras, and the vectorised form costs about 20x more per single call.
+    """
+    x, y, z, w = (float(v) for v in q_xyzw / math.sqrt(float(q_xyzw @ q_xyzw)))
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w), float(t[0])],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w), float(t[1])],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y), float(t[2])],
+        [0.0, 0.0, 0.0, 1.0],
+    ])
+
+
 def _camera(path: str, line: int, i: int, cam: object, size: object) -> CameraCalibration | None:
     where = f"camera {i}"
     try:
@@ -136,12 +150,12 @@ def _camera(path: str, line: int, i: int, cam: object, size: object) -> CameraCa
     if params.shape != (n_params,) or trans.shape != (3,) or quat.shape != (4,) or not np.all(np.isfinite(params)):
         raise GazeFormatError(path, line, f"{where}: expected {n_params} {name} projection params, a 3-vector "
                                           "and a quaternion")
-    if not (np.all(np.isfinite(trans)) and np.all(np.isfinite(quat)) and np.linalg.norm(quat) > 1e-9):
+    if not (np.all(np.isfinite(trans)) and np.all(np.isfinite(quat)) and 1e-9 < np.linalg.norm(quat) < np.inf):
         raise GazeFormatError(path, line, f"{where}: T_Device_Camera needs a finite translation and a non-zero "
                                           "finite quaternion")
     if width <= 0 or height <= 0:
         raise GazeFormatError(path, line, f"{where}: image size {width}x{height} must be positive")
-    T = make_pose(quat_to_rot(quat), trans)
+    T = _pose(quat, trans)
     return CameraCalibration(label=label, model=model, params=params, width=width, height=height,
                              T_device_camera=T, max_angle_rad=max_angle,
                              serial=str(cam.get("SerialNumber", "")))  # type: ignore[union-attr]
