@@ -1,7 +1,7 @@
 """Fuzz every reader of outside data: 0 tracebacks, no input over 1 s, no memory blow-up.
 
     python benchmarks/fuzz.py [--n 100000] [--target NAME[,NAME...]] [--seed 0] [--json] [--out DIR]
-                              [--memory-every K] [--list] [--replay FILE]
+                              [--memory-every K] [--max-s S] [--list] [--replay FILE]
 
 For each target (``--list`` names them; see ``famhri_rt/fuzz/targets/``) it
 feeds ``--n`` generated and mutated inputs, input ``i`` fixed by ``--seed`` and
@@ -53,6 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--out", type=Path, help="save failing inputs under this folder")
     p.add_argument("--memory-every", type=int, default=10, metavar="K",
                    help="also run every K-th input under tracemalloc (default 10; 0: resident-set growth only)")
+    p.add_argument("--max-s", type=float, help="stop each target after this many seconds (inputs says how far it got)")
     p.add_argument("--list", action="store_true", help="list the targets and exit")
     p.add_argument("--replay", type=Path, help="feed this one saved input to --target and print the verdict")
     args = p.parse_args(argv)
@@ -83,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     for name in names:
         bar, update = _progress(args.n, name)
         stats = run_target(targets[name], args.n, seed=args.seed, out=args.out, memory_every=args.memory_every,
-                           progress=update)
+                           progress=update, max_s=args.max_s)
         if bar is not None:
             bar.close()
         rows[name] = stats.row()

@@ -15,9 +15,11 @@ def text_line(d: Diagnostic, filename: str) -> str:
     """``plan.json:14:9: FAM101 error [/steps/3/target]: message``.
 
     Exactly that shape, one line per finding, with the pointer as it is (``[]`` for
-    the whole document); the hint is in the ``json`` and SARIF renderings.
+    the whole document); the hint is in the ``json`` and SARIF renderings. Always
+    encodable as UTF-8: a lone surrogate (a key written ``"\\udfff"``) is escaped.
     """
-    return f"{filename}:{d.line or 1}:{d.column or 1}: {d.code} {d.severity.value} [{d.pointer}]: {d.message}"
+    line = f"{filename}:{d.line or 1}:{d.column or 1}: {d.code} {d.severity.value} [{d.pointer}]: {d.message}"
+    return line.encode("utf-8", "backslashreplace").decode("utf-8")  # a lone surrogate from a JSON escape prints as \udfff
 
 
 def to_text(diagnostics: Iterable[Diagnostic], filename: str) -> str:

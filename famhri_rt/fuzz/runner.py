@@ -68,6 +68,7 @@ class Stats:
     inputs: int = 0
     tracebacks: int = 0
     hangs: int = 0
+    guard_stops: int = 0
     blowups: int = 0
     errors: int = 0
     answers: int = 0
@@ -87,7 +88,7 @@ class Stats:
         d["slowest_wall_ms"] = round(self.slowest_wall_ms, 3)
         d["peak_mb"] = round(self.peak_mb, 3)
         d["wall_s"] = round(self.wall_s, 2)
-        return {k: d[k] for k in ("inputs", "tracebacks", "slowest_ms", "peak_mb", "hangs", "blowups", "errors",
+        return {k: d[k] for k in ("inputs", "tracebacks", "slowest_ms", "peak_mb", "hangs", "guard_stops", "blowups", "errors",
                                   "answers", "slowest_input", "slowest_wall_ms", "traced", "wall_s", "saved", "first_failure")}
 
 
@@ -168,10 +169,11 @@ def _save(out: Path, target: Target, seed: int, index: int, data: bytes, verdict
 
 
 def run_target(target: Target, n: int, *, seed: int = 0, out: Path | None = None, memory_every: int = 10,
-               progress: Callable[[int], None] | None = None) -> Stats:
+               progress: Callable[[int], None] | None = None, max_s: float | None = None) -> Stats:
     """Feed ``n`` generated inputs to ``target``; failing inputs saved under ``out`` when given.
 
-    Every ``memory_every``-th input (0: none) is also run under :mod:`tracemalloc`.
+    Every ``memory_every``-th input (0: none) is also run under :mod:`tracemalloc`. With
+    ``max_s`` the run stops after that many seconds of wall time (``inputs`` says how far it got).
     """
     if target.setup is not None:
         target.setup()
@@ -180,6 +182,8 @@ def run_target(target: Target, n: int, *, seed: int = 0, out: Path | None = None
     t_start = time.perf_counter()
     try:
         for i in range(n):
+            if max_s is not None and time.perf_counter() - t_start > max_s:
+                break
             data = input_of(target, seed, i)
             traced = memory_every > 0 and i % memory_every == 0
             v = feed_one(target, data, ws, trace_memory=traced)
@@ -196,6 +200,7 @@ def run_target(target: Target, n: int, *, seed: int = 0, out: Path | None = None
             else:
                 stats.tracebacks += v.kind == "traceback"
                 stats.hangs += v.kind == "hang"
+                stats.guard_stops += v.detail.startswith("stopped after")
                 stats.blowups += v.kind == "blowup"
                 if stats.first_failure is None:
                     stats.first_failure = f"input {i}: {v.kind}: {v.detail.strip().splitlines()[-1] if v.detail.strip() else ''}"

@@ -129,3 +129,11 @@ def test_fuse_line_too_deep_is_an_error_line() -> None:
     rows = [json.loads(x) for x in out.getvalue().splitlines()]
     assert code == 1 and rows[0]["decision"] == "error" and "nested deeper" in rows[0]["error"]
     assert rows[1]["decision"] != "error"
+
+
+def test_a_lone_surrogate_key_prints_as_utf8() -> None:
+    from famhri_rt.dsl.render import to_text
+
+    result = analyse('[{"action": "open_gripper", "\\udfff": 1}]')
+    text = to_text(result.diagnostics, "plan.json")
+    assert "\\udfff" in text and text.encode("utf-8")

@@ -72,4 +72,5 @@ register(Target("command", "famhri command: JSON lines on stdin through the embe
                                     (0.3, _text_lines)), 20),
                 _feed_command, suffix=".jsonl", setup=_backend))
 register(Target("command_answer", "command-agent answer reader (an LLM's JSON, both shapes)",
-                json_inputs(corpus.COMMAND_ANSWERS, corpus.ANSWER_VOCABULARY, prose=True), _feed_answer, suffix=".txt"))
+                json_inputs(corpus.COMMAND_ANSWERS, corpus.ANSWER_VOCABULARY, prose=True), _feed_answer, suffix=".txt",
+                setup=lambda: __import__("famhri_rt.agents.command_answer")))

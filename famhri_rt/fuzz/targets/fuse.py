@@ -32,4 +32,4 @@ def _feed(data: bytes, ws: Workspace) -> str:
 register(Target("fuse", "famhri fuse case lines on stdin (at most 100 lines an input)",
                 first_lines(lines_inputs(["\n".join(corpus.FUSE_CASES)] + list(corpus.FUSE_CASES), corpus.FUSE_VOCABULARY,
                                          max_lines=100), 100), _feed,
-                suffix=".jsonl"))
+                suffix=".jsonl", setup=lambda: __import__("famhri_rt.commands.fuse")))

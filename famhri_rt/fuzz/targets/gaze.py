@@ -118,19 +118,25 @@ def _feed_recording(data: bytes, ws: Workspace) -> str:
     return "answer"
 
 
+def _import_readers() -> None:
+    """Import the readers and what they pull in before the first timed input."""
+    import famhri_rt.gaze  # noqa: F401
+    import famhri_rt.interaction.recording  # noqa: F401
+
+
 _E = _errors()
 register(Target("words_whisper", "faster-whisper JSON words (gaze.words.read_words on .json)",
                 mixture((1.0, json_inputs((corpus.WHISPER_JSON, corpus.WHISPER_LIST_JSON), corpus.WORD_VOCABULARY))),
-                _words("words.json"), errors=_E, suffix=".json"))
+                _words("words.json"), errors=_E, suffix=".json", setup=_import_readers))
 register(Target("words_csv", "the paper's word,start,end CSV", _GENERATORS["words.csv"], _words("words.csv"), errors=_E,
-                suffix=".csv"))
+                suffix=".csv", setup=_import_readers))
 register(Target("words_aea", "Aria Everyday Activities speech.csv", lines_inputs((corpus.AEA_SPEECH,), ()),
-                _words("speech.csv"), errors=_E, suffix=".csv"))
+                _words("speech.csv"), errors=_E, suffix=".csv", setup=_import_readers))
 register(Target("eye_gaze", "MPS eye-gaze CSV, all three schemas, then gaze points", _GENERATORS["eye_gaze.csv"],
-                _feed_eyegaze, errors=_E, suffix=".csv"))
+                _feed_eyegaze, errors=_E, suffix=".csv", setup=_import_readers))
 register(Target("trajectory", "MPS closed-loop trajectory CSV, then poses at times",
-                _GENERATORS["closed_loop_trajectory.csv"], _feed_trajectory, errors=_E, suffix=".csv"))
+                _GENERATORS["closed_loop_trajectory.csv"], _feed_trajectory, errors=_E, suffix=".csv", setup=_import_readers))
 register(Target("online_calibration", "MPS online calibration JSONL, then the RGB camera projecting",
-                _GENERATORS["online_calibration.jsonl"], _feed_calibration, errors=_E, suffix=".jsonl"))
+                _GENERATORS["online_calibration.jsonl"], _feed_calibration, errors=_E, suffix=".jsonl", setup=_import_readers))
 register(Target("recording", "interaction.recording.load_recording on a folder of the four files", _gen_recording,
-                _feed_recording, errors=_E, suffix=".recording"))
+                _feed_recording, errors=_E, suffix=".recording", setup=_import_readers))

@@ -67,11 +67,18 @@ def _scene_errors() -> tuple[type[BaseException], ...]:
     return (SceneError,)
 
 
+def _warm() -> None:
+    """Import the linter and read the scene before the first timed input."""
+    import famhri_rt.dsl.lint  # noqa: F401
+
+    _scene()
+
+
 _PLANS = json_inputs(corpus.plans(), corpus.PLAN_VOCABULARY, prose=True)
 
 register(Target("plan", "plan parser + verifier (dsl.analyse) and the three renderings", _PLANS, _feed_plan,
-                suffix=".json"))
-register(Target("lint", "famhri-lint on a plan file, with and without --scene", _PLANS, _feed_lint, suffix=".json"))
+                suffix=".json", setup=_warm))
+register(Target("lint", "famhri-lint on a plan file, with and without --scene", _PLANS, _feed_lint, suffix=".json", setup=_warm))
 register(Target("scene", "scene JSON reader (famhri-lint --scene)",
                 mixture((1.0, json_inputs((corpus.scene_text(),), corpus.SCENE_VOCABULARY))), _feed_scene,
                 errors=_scene_errors(), suffix=".json"))
