@@ -26,14 +26,13 @@ predicts, ``-2 g^T dq`` with ``g = J^T r``, is below ``noise`` times ``m``
 (the floating-point resolution of ``m``: no step can be measured any more);
 the last steps are then a few 1e-9 rad.
 
-The answer is *certain* only when the solve converged, no full step ever
-came within a fraction ``1 - tau`` of the way to a bound (the path stayed clear
-of every bound, where IPOPT's barrier terms vanish and both methods follow the
-same descent to the same interior minimum; a path that meets a bound is left
-to IPOPT), the solution is at least ``interior`` rad inside the box and the
-residuals are below ``accept`` times the IK's tolerances (m, rad). Anything
-else is "not certain", never a verdict: callers fall back to the exact IPOPT
-solve. Never raises.
+The answer is *certain* only when the solve converged, every iterate stayed
+at least ``band`` rad inside every bound (the path stayed clear of the
+bounds, so the box never acted, and the solution is an interior stationary
+point of the unconstrained cost; a path that comes near a bound is left to
+IPOPT, whose barrier path may then end elsewhere) and the residuals are below
+``accept`` times the IK's tolerances (m, rad). Anything else is "not
+certain", never a verdict: callers fall back to the exact IPOPT solve. Never raises.
 """
 
 from __future__ import annotations
@@ -46,7 +45,6 @@ from scipy.linalg.lapack import dposv
 
 from famhri_rt.kinematics.ik import IKSettings
 from famhri_rt.kinematics.panda import LWA, TCP_FRAME, load_panda_model
-from famhri_rt.kinematics.so3 import log3
 
 
 @dataclass(frozen=True)
@@ -54,8 +52,8 @@ class NewtonSettings:
     """Iteration limits of the Gauss-Newton solve (steps rad, ``accept`` a fraction of the IK's tolerances).
 
     ``max_step``: short steps keep the path close to a continuous descent from the seed. Over the
-    1564 poses of the appendix plans on 20 seeds, 0.5 rad let 20 paths meet a bound (each then costs
-    an IPOPT solve), 0.2 rad 4, 0.15 rad 2, for 7.5, 8.7 and 9.5 iterations on average.
+    1564 poses of the appendix plans on 20 seeds, 0.5 rad let 20 paths come near a bound (each then
+    costs an IPOPT solve), 0.2 rad 4, 0.15 rad 2, for 7.5, 8.7 and 9.5 iterations on average.
     """
 
     max_iter: int = 60
@@ -64,7 +62,7 @@ class NewtonSettings:
     noise: float = 1e-14
     max_halvings: int = 30
     accept: float = 0.1
-    tau: float = 0.99
+    band: float = 0.01
     interior: float = 1e-6
 
 
@@ -96,20 +94,22 @@ class PoseNewton:
         self._w6 = np.array([[st.w_position]] * 3 + [[st.w_rotation]] * 3)
         self._ws_eye = st.w_posture * np.eye(self.model.nq)
         self._T = np.eye(6)
+        self._lo_band = self.q_lo + self.newton.band
+        self._hi_band = self.q_hi - self.newton.band
 
     def _evaluate(self, q: np.ndarray, p_t: np.ndarray, R_t: np.ndarray,
-                  q_s: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """At ``q``: ``m``, the normal equations' ``J^T J`` (7x7) and ``g = J^T r``, the TCP position (m) and rotation.
+                  q_s: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, np.ndarray]:
+        """At ``q``: ``m``, the normal equations' ``J^T J`` (7x7) and ``g = J^T r``, and ``e = (p - p*, phi)`` (m, rad).
 
         One Pinocchio pass (``computeFrameJacobian`` places the joints too), so a trial point of the
         line search that is accepted needs no second pass for the next step.
         """
         J = pin.computeFrameJacobian(self.model, self.data, q, self.frame, LWA)
         M = pin.updateFramePlacement(self.model, self.data, self.frame)
-        p, R = M.translation.copy(), M.rotation.copy()
+        R = M.rotation
         E = R_t.T @ R
         e = np.empty(6)
-        e[:3] = p - p_t
+        e[:3] = M.translation - p_t
         e[3:] = pin.log3(E)
         T = self._T  # blockdiag(I, Jlog(E) R^T): the TCP twist to d(p, phi)/dt
         T[3:, 3:] = pin.Jlog3(E) @ R.T
@@ -118,7 +118,7 @@ class PoseNewton:
         d = q - q_s
         w_s = self.settings.w_posture
         m = float(e @ (self._w6[:, 0] * e)) + w_s * float(d @ d)
-        return m, A.T @ AW + self._ws_eye, AW.T @ e + w_s * d, p, R
+        return m, A.T @ AW + self._ws_eye, AW.T @ e + w_s * d, e
 
     def solve(self, p_target: np.ndarray, R_target: np.ndarray, seed: np.ndarray) -> NewtonResult:
         """Minimise ``m`` from ``q_s = clip(seed)`` (the posture target is the clipped seed, as for IPOPT)."""
@@ -127,42 +127,36 @@ class PoseNewton:
         R_t = np.asarray(R_target, dtype=float)
         q_s = np.minimum(np.maximum(np.asarray(seed, dtype=float), self.q_lo), self.q_hi)
         q = q_s.copy()
-        m, JtJ, g, p, R = self._evaluate(q, p_t, R_t, q_s)
+        m, JtJ, g, e = self._evaluate(q, p_t, R_t, q_s)
+        lo, hi = self._lo_band, self._hi_band
         for it in range(1, n.max_iter + 1):
-            dq = -dposv(JtJ, g)[1]
+            dq = dposv(JtJ, g)[1]  # the step is -dq
             big = float(np.abs(dq).max())
-            slope = float(g @ dq)  # half the directional derivative of m along dq, < 0
+            slope = -float(g @ dq)  # half the directional derivative of m along the step, < 0
             if big < n.step_tol or -slope <= n.noise * m:
-                return self._result(True, q, p, R, p_t, R_t, it, "converged")
+                return self._result(True, q, e, it, "converged")
             if big > n.max_step:
                 dq *= n.max_step / big
                 slope *= n.max_step / big
-            if not self._clear_of_bounds(q, dq):
-                return self._result(False, q, p, R, p_t, R_t, it, "a step would come near a bound")
             step = 1.0
             for _ in range(n.max_halvings):
-                q_new = q + step * dq
+                q_new = q - step * dq
+                if not ((q_new > lo).all() and (q_new < hi).all()):
+                    return self._result(False, q, e, it, "an iterate would come near a bound")
                 trial = self._evaluate(q_new, p_t, R_t, q_s)
                 if trial[0] <= m + 2e-4 * step * slope:
                     break
                 step *= 0.5
             else:
-                return self._result(False, q, p, R, p_t, R_t, it, "line search stalled")
+                return self._result(False, q, e, it, "line search stalled")
             q = q_new
-            m, JtJ, g, p, R = trial
-        return self._result(False, q, p, R, p_t, R_t, n.max_iter, "iteration limit")
+            m, JtJ, g, e = trial
+        return self._result(False, q, e, n.max_iter, "iteration limit")
 
-    def _clear_of_bounds(self, q: np.ndarray, dq: np.ndarray) -> bool:
-        """True when ``q + dq`` keeps at least a fraction ``1 - tau`` of the distance from ``q`` to each bound."""
-        tau = self.newton.tau
-        return bool((dq <= tau * (self.q_hi - q)).all() and (dq >= tau * (self.q_lo - q)).all())
-
-    def _result(self, converged: bool, q: np.ndarray, p: np.ndarray, R: np.ndarray, p_t: np.ndarray,
-                R_t: np.ndarray, iterations: int, reason: str) -> NewtonResult:
+    def _result(self, converged: bool, q: np.ndarray, e: np.ndarray, iterations: int, reason: str) -> NewtonResult:
         s, a = self.settings, self.newton.accept
-        e_p = float(np.linalg.norm(p - p_t))
-        e_r = float(np.linalg.norm(log3(R_t.T @ R)))
-        inside = bool(np.all(q > self.q_lo + self.newton.interior) and np.all(q < self.q_hi - self.newton.interior))
+        e_p, e_r = float(np.sqrt(e[:3] @ e[:3])), float(np.sqrt(e[3:] @ e[3:]))
+        inside = bool((q > self.q_lo + self.newton.interior).all() and (q < self.q_hi - self.newton.interior).all())
         ok = converged and inside and e_p <= a * s.tol_position and e_r <= a * s.tol_rotation
         if converged and not inside:
             reason = "converged onto a bound"
