@@ -31,13 +31,14 @@ from famhri_rt.appendix import COMMANDS  # noqa: E402
 from famhri_rt.dsl.analysis import analyse  # noqa: E402
 from famhri_rt.executor.config import ExecutorConfig  # noqa: E402
 from famhri_rt.executor.executor import Executor  # noqa: E402
+from famhri_rt.safety.tracking import TRACKING_TAU  # noqa: E402
 from famhri_rt.sim import faults  # noqa: E402
 from famhri_rt.sim.backend import MujocoPanda  # noqa: E402
 from famhri_rt.sim.executor_channels import SimChannels  # noqa: E402
 from famhri_rt.sim.world import build_world  # noqa: E402
 
 PERSIST = (1, 3, 5, 10)
-TRACKING_DT, TRACKING_TAU = 0.001, 0.005
+TRACKING_DT = 0.001
 
 
 def _persisted(e: np.ndarray, n: int) -> float:
@@ -54,8 +55,10 @@ def run_case(command: str, seed: int, fault: str) -> dict[str, object]:
     ch = SimChannels(world)
     robot = MujocoPanda(world)
     backend = robot
-    if fault == "noise" or fault.startswith("bias"):
-        backend = faults.FaultySensors(robot, q_noise=0.001 if fault == "noise" else 0.0, seed=seed)
+    noisy = fault.startswith("noise")  # "noise" alone or "noise+<fault>"
+    fault = fault.removeprefix("noise").removeprefix("+") or ("noise" if noisy else fault)
+    if noisy or fault.startswith("bias"):
+        backend = faults.FaultySensors(robot, q_noise=0.001 if noisy else 0.0, seed=seed)
     cfg = ExecutorConfig(tracking_bound=float("inf"), stale_ticks=10**9)
     ex = Executor(backend, ch, ch, ch, cfg)  # type: ignore[arg-type]
     scene = ch.latest()
@@ -81,7 +84,7 @@ def run_case(command: str, seed: int, fault: str) -> dict[str, object]:
     res = ex.run(plan)
     signed = np.asarray(errors).reshape(-1, 7)
     e = np.abs(signed).max(axis=1)
-    out: dict[str, object] = {"command": command, "seed": seed, "fault": fault, "completed": res.completed,
+    out: dict[str, object] = {"command": command, "seed": seed, "fault": ("noise+" if noisy and fault != "noise" else "") + fault, "completed": res.completed,
                               "faults": [f.code for f in res.faults], "wall_s": round(time.perf_counter() - t0, 1),
                               "injected_tick": state.get("start")}
     for n in PERSIST:

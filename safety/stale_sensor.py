@@ -40,18 +40,16 @@ class StaleSensorMonitor:
     stale_ticks: int = STALE_TICKS
     motion_speed: float = MOTION_SPEED
     unchanged: int = 0
-    _last: np.ndarray | None = None
+    _last: list[float] | None = None
 
     def check(self, tick: int, q_measured: np.ndarray, dq_commanded: np.ndarray) -> Fault | None:
-        """The fault of this tick, or ``None``."""
-        last = self._last
-        same = last is not None and bool(np.array_equal(q_measured, last))
-        if last is None:
-            self._last = np.array(q_measured, dtype=float)
-        elif not same:
-            last[:] = q_measured
-        moving = float(np.max(np.abs(dq_commanded))) > self.motion_speed
-        if not (same and moving):
+        """The fault of this tick, or ``None`` (a changed reading costs one list comparison)."""
+        q = q_measured.tolist()  # 7 floats: exact comparison as Python floats is cheaper than numpy here
+        if q != self._last:
+            self._last, self.unchanged = q, 0
+            return None
+        speed = max(map(abs, dq_commanded.tolist()))
+        if not speed > self.motion_speed:
             self.unchanged = 0
             return None
         self.unchanged += 1
@@ -59,4 +57,4 @@ class StaleSensorMonitor:
             return None
         return Fault(FLT523_STALE_SENSOR, tick, {"unchanged_ticks": float(self.unchanged),
                                                  "stale_ticks": float(self.stale_ticks),
-                                                 "commanded_speed": float(np.max(np.abs(dq_commanded)))})
+                                                 "commanded_speed": speed})

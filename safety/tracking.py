@@ -9,10 +9,10 @@ low-passed with time constant ``tau`` (s) at the period ``dt`` (s),
 and FLT522 is raised when ``max_j |f_k,j| > bound`` (rad). The filter is the
 persistence: a single noisy reading moves ``f`` by only ``dt / tau`` of
 itself (sensor noise of standard deviation ``s`` leaves ``f`` with about
-``s sqrt(dt / (2 tau))``, a third of ``s`` at ``tau`` = 5 ms), while an
+``s sqrt(dt / (2 tau))``, a quarter of ``s`` at ``tau`` = 10 ms), while an
 error that lasts (a weak drive, a heavy push, a biased sensor) reaches
 ``1 - (1 - dt/tau)^n`` of itself after ``n`` ticks: a 0.05 rad bias trips the
-8 mrad bound on the first tick, a 12 mrad push error within 10 ticks. How
+8.5 mrad bound on the second tick, a 12 mrad push error within 15 ticks. How
 the bound was measured is in docs/codes.md and docs/sim.md. A non-finite
 reading is FLT522 at once. The fault carries the joint (1-based), the
 filtered and the raw error of that joint, and the bound.
@@ -28,8 +28,8 @@ import numpy as np
 from famhri_rt.safety.faults import FLT522_TRACKING_ERROR, Fault
 
 #: Default bound (rad) on the low-passed ``max_j |q_m - q_c|``, and the filter's time constant (s).
-TRACKING_BOUND: float = 0.008
-TRACKING_TAU: float = 0.005
+TRACKING_BOUND: float = 0.0085
+TRACKING_TAU: float = 0.010
 
 
 @dataclass

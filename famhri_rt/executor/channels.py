@@ -15,10 +15,17 @@ from famhri_rt.dsl.scene import Scene
 
 
 class Perception(Protocol):
-    """The perception channel: the newest scene (object poses) replaces the old one."""
+    """The perception channel: the newest scene (object poses) replaces the old one.
+
+    A new delivery is a new :class:`Scene` object; returning the same object
+    again means nothing new arrived, and while the arm moves a scene older
+    than ``ExecutorConfig.scene_max_age`` is a fault (FLT525). A channel over
+    a static world must still hand out a fresh object per delivery (e.g.
+    ``scene.model_copy()``).
+    """
 
     def latest(self) -> Scene:
-        """The current scene."""
+        """The current scene (a new object for each new delivery)."""
         ...
 
 

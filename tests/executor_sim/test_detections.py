@@ -48,11 +48,14 @@ def _run(steps: list[dict[str, object]], scenario: str = "S2", seed: int = 1, se
     return ex, ex.run(plan), robot
 
 
-def _assert_stopped_at_rest(robot: MujocoPanda, result: ExecutionResult) -> None:
+def _assert_stopped_at_rest(robot: MujocoPanda, result: ExecutionResult, measured: bool = True) -> None:
+    """The command came to rest within the brake bound, within the limits (and, if ``measured``, the arm too)."""
     assert not result.completed
     assert result.stop is not None and result.stop.rest_tick is not None
     assert (result.stop.rest_tick - result.stop.start_tick) * robot.dt <= BRAKE_TIME_BOUND
     assert result.stop_violations == []
+    if not measured:
+        return
     for _ in range(50):
         robot.step()
     assert float(np.max(np.abs(robot.read_state().dq))) < 1e-3
@@ -100,6 +103,23 @@ def _bias(ex, world, backend, perception):  # type: ignore[no-untyped-def]
     ex.on_tick.append(hook)
 
 
+def _push(force: float, link: str = "panda_link7"):  # type: ignore[no-untyped-def]
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        def hook(k: int) -> None:
+            if k == AT:
+                faults.push(world, link, (0.0, force, 0.0))
+            elif k == AT + 200:
+                faults.clear_push(world)
+        ex.on_tick.append(hook)
+    return setup
+
+
+def _weaken(joint: int):  # type: ignore[no-untyped-def]
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        ex.on_tick.append(lambda k: faults.weaken_joint(world, joint - 1, 0.1) if k == AT else None)
+    return setup
+
+
 def _drop(ex, world, backend, perception):  # type: ignore[no-untyped-def]
     ex.on_tick.append(lambda k: perception.drop() if k == 100 else None)
 
@@ -107,6 +127,8 @@ def _drop(ex, world, backend, perception):  # type: ignore[no-untyped-def]
 @pytest.mark.parametrize(("name", "setup", "code", "ticks"), [
     ("frozen sensor", _freeze, "FLT523", (AT + 1, AT + STALE_TICKS + 1)),
     ("sensor bias 0.05 rad", _bias, "FLT522", (AT + 1, AT + 2)),
+    ("push 100 N on the hand", _push(100.0, "panda_hand"), "FLT522", (AT + 1, AT + 200)),
+    ("joint 4 at 10 % torque", _weaken(4), "FLT522", (AT + 1, AT + 200)),
     ("QP failure", lambda ex, *_: loop_faults.fail_qp(ex, AT), "FLT511", (AT, AT)),
     ("non-finite command", lambda ex, *_: loop_faults.non_finite_command(ex, AT), "FLT512", (AT, AT)),
     ("single overrun", lambda ex, *_: loop_faults.script_overrun(ex, "single", AT), "FLT508", (AT + 1, AT + 1)),
@@ -119,15 +141,27 @@ def test_injected_fault_is_detected_and_stopped(name: str, setup, code: str, tic
                              dropout=name.startswith("perception"), setup=setup)
     assert [f.code for f in result.faults] == [code], (name, result.faults)
     assert ticks[0] <= result.faults[0].tick <= ticks[1], (name, result.faults[0])
-    _assert_stopped_at_rest(robot, result)
+    _assert_stopped_at_rest(robot, result, measured="torque" not in name)  # a weak elbow cannot hold the arm up
 
 
-def test_sensor_noise_of_1_mrad_is_no_fault() -> None:
+def test_sensor_noise_of_1_mrad_and_a_40_N_push_are_no_fault() -> None:
     def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
         backend.q_noise = 0.001
+        _push(40.0)(ex, world, backend, perception)
 
     ex, result, robot = _run(MOVE_UP, sensors=True, setup=setup)
     assert result.completed and result.faults == []
+    assert 0.003 < ex.tracking.worst < ex.cfg.tracking_bound  # the push showed, below the bound
+
+
+def test_pushes_act_on_bodies_that_exist() -> None:
+    world = build_world("S2", 1)
+    link7 = world.model.body("panda_link7").id
+    faults.push(world, "panda_hand", (0.0, 10.0, 0.0))  # merged into panda_link7 by the URDF import
+    assert world.data.xfrc_applied[link7, 1] == 10.0
+    faults.clear_push(world)
+    with pytest.raises(ValueError, match="panda_link7"):
+        faults.push(world, "panda_wrist", (1.0, 0.0, 0.0))
 
 
 def _move_target_at_approach(offset: tuple[float, float, float]):  # type: ignore[no-untyped-def]
