@@ -87,17 +87,29 @@ def runtime_env(staged: Path) -> dict[str, Any]:
     return {"py_modules": [str(staged)], "env_vars": dict(WORKER_ENV)}
 
 
+def _ray_init(ray: Any, address: str | None, jobs: int, env: dict[str, Any], tries: int = 3) -> None:
+    """``ray.init`` to ``address`` or a new local cluster of ``jobs`` CPUs; a local start that times out is retried."""
+    for attempt in range(tries):
+        try:
+            if address:
+                ray.init(address=address, runtime_env=env, ignore_reinit_error=True, log_to_driver=False)
+            else:
+                ray.init(num_cpus=max(1, jobs), runtime_env=env, include_dashboard=False, ignore_reinit_error=True,
+                         log_to_driver=False)
+            return
+        except Exception:  # a loaded machine: the raylet did not come up within Ray's 30 s
+            ray.shutdown()
+            if address or attempt == tries - 1:
+                raise
+
+
 def _ray_results(fn: Callable[[Task], Result], tasks: Sequence[Task], jobs: int,
                  address: str | None) -> Iterator[tuple[int, Result]]:
     ray = ray_module()
     with tempfile.TemporaryDirectory(prefix="famhri-ray-") as tmp:
         env = runtime_env(stage_project(Path(tmp)))
         started = not ray.is_initialized()
-        if address:
-            ray.init(address=address, runtime_env=env, ignore_reinit_error=True, log_to_driver=False)
-        else:
-            ray.init(num_cpus=max(1, jobs), runtime_env=env, include_dashboard=False, ignore_reinit_error=True,
-                     log_to_driver=False)
+        _ray_init(ray, address, jobs, env)
         try:
             remote = ray.remote(num_cpus=1)(_indexed)
             pending = [remote.remote((fn, i, t)) for i, t in enumerate(tasks)]

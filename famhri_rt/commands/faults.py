@@ -12,7 +12,8 @@ Prints one row per fault type (cases, as expected, worst stop time, limit
 violations, unplanned contacts), every unexpected case with its reasons, and
 the wall time; ``--json`` prints ``{"rows": [...], "wall_s": ...}`` instead.
 ``--out DIR`` writes ``faults.md`` (the table), ``heatmap.png`` (share as
-expected, fault type x moment), ``cases.jsonl`` (every record) and, under
+expected, fault type x moment), ``cases.jsonl`` (every record, in case order;
+``cases.partial.jsonl`` fills as cases finish) and, under
 ``cases/CASE_ID/``, the plots of ``famhri run-plan --out`` for every
 unexpected case. Exit status: 0 when the campaign ran (whatever it found),
 2 for bad input (unknown fault, bad count, Ray missing).
@@ -83,7 +84,8 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     try:
         records, recorders = run_campaign(cases, jobs=args.jobs, use_ray=args.ray is not None,
-                                          ray_address=args.ray or None)
+                                          ray_address=args.ray or None,
+                                          stream=Path(args.out) / "cases.partial.jsonl" if args.out else None)
     except RuntimeError as exc:
         sys.stderr.write(f"famhri faults: {exc}\n")
         return 2

@@ -10,6 +10,8 @@ to stderr. Raises only ``RuntimeError`` when Ray is asked for and missing.
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from typing import Any
 
 from .cases import Case
@@ -24,12 +26,27 @@ def _describe(r: dict[str, Any]) -> str:
 
 
 def run_campaign(cases: list[Case], jobs: int = 1, use_ray: bool = False, ray_address: str | None = None,
-                 progress: bool = True) -> tuple[list[CaseRecord], dict[str, Any]]:
-    """The judged records of ``cases`` (in order) and ``{case_id: recorder}`` for plots."""
+                 progress: bool = True, stream: Path | None = None) -> tuple[list[CaseRecord], dict[str, Any]]:
+    """The judged records of ``cases`` (in order) and ``{case_id: recorder}`` for plots.
+
+    With ``stream``, every record is appended to that JSON-lines file as it
+    arrives (in the order they finish), so a campaign cut short keeps its cases.
+    """
     from famhri_rt.parallel import progress_printer, run_tasks
 
     tick = progress_printer(len(cases), _describe, "case", lambda r: bool(r.get("as_expected"))) if progress else None
-    raw = run_tasks(run_case, cases, jobs=jobs, use_ray=use_ray, ray_address=ray_address, on_result=tick)
+    if stream is not None:
+        stream.parent.mkdir(parents=True, exist_ok=True)
+        stream.write_text("", encoding="utf-8")
+
+    def arrived(r: dict[str, Any]) -> None:
+        if stream is not None:
+            with stream.open("a", encoding="utf-8") as f:
+                f.write(json.dumps({k: v for k, v in r.items() if not k.startswith("_")}) + "\n")
+        if tick is not None:
+            tick(r)
+
+    raw = run_tasks(run_case, cases, jobs=jobs, use_ray=use_ray, ray_address=ray_address, on_result=arrived)
     recorders: dict[str, Any] = {}
     records = []
     for r in raw:

@@ -7,7 +7,8 @@ variant of a case (which link a push hits and how hard, which joint is
 weakened or biased) follows from its index in that order, so that a small
 campaign still covers every variant.
 
-By default the plans are ``put_then_pour`` and ``lift_and_turn`` of
+Cases come seed by seed (then plan, moment, fault), so a campaign stopped
+early still holds whole seeds. By default the plans are ``put_then_pour`` and ``lift_and_turn`` of
 :mod:`famhri_rt.appendix`; ``full`` takes all eight commands. Never raises
 except :class:`~.errors.CampaignError` for an unknown fault name or bad count.
 """
@@ -20,7 +21,7 @@ from famhri_rt.appendix import COMMANDS
 
 from .catalog import FAULT_TYPES
 from .errors import CampaignError
-from .moments import PLAN_MOMENTS
+from .moments import MOMENTS, PLAN_MOMENTS
 
 DEFAULT_PLANS: tuple[str, ...] = ("put_then_pour", "lift_and_turn")
 
@@ -57,7 +58,11 @@ def fault_names(spec: str) -> list[str]:
 
 def make_cases(faults: list[str], seeds: int = 2, first_seed: int = 1, full: bool = False,
                moments: tuple[str, ...] | None = None, plans: tuple[str, ...] | None = None) -> list[Case]:
-    """Every case, in the order fault, plan, seed, moment (see the module docstring)."""
+    """Every case, seed by seed, then plan, moment and fault (see the module docstring).
+
+    Variants are numbered per fault type over plans, seeds and moments; the
+    seed-major order means a campaign cut short still holds whole seeds.
+    """
     if seeds < 1:
         raise CampaignError(f"--seeds must be >= 1, got {seeds}")
     chosen = plans or (tuple(COMMANDS) if full else DEFAULT_PLANS)
@@ -71,4 +76,5 @@ def make_cases(faults: list[str], seeds: int = 2, first_seed: int = 1, full: boo
                     if m in ft.moments and (moments is None or m in moments):
                         out.append(Case(name, m, plan, seed, n))
                         n += 1
-    return out
+    rank_f, rank_p = {f: i for i, f in enumerate(FAULT_TYPES)}, {p: i for i, p in enumerate(chosen)}
+    return sorted(out, key=lambda c: (c.seed, rank_p[c.plan], MOMENTS.index(c.moment), rank_f[c.fault]))

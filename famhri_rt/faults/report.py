@@ -99,8 +99,7 @@ def heat_map(records: list[CaseRecord], path: Path) -> Path:
                 share[i, j] = sum(r.as_expected for r in mine) / len(mine)
                 counts[i, j] = len(mine)
     fig, ax = plt.subplots(figsize=(8, 0.42 * len(faults) + 1.6))
-    cmap = plt.get_cmap("RdYlGn").copy()
-    cmap.set_bad("#dddddd")
+    cmap = plt.get_cmap("RdYlGn").with_extremes(bad="#dddddd")
     im = ax.imshow(np.ma.masked_invalid(share), cmap=cmap, vmin=0.0, vmax=1.0, aspect="auto")
     for i in range(len(faults)):
         for j in range(len(MOMENTS)):
