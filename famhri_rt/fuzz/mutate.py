@@ -112,7 +112,7 @@ def mutate_lines(rng: random.Random, text: str, sep: str = ",") -> str:
 
 
 def _nodes(v: Any, path: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
-    """Paths to every node of ``v`` (breadth first, no recursion)."""
+    """Paths to every node of ``v`` (depth first, with a stack rather than recursion)."""
     out, todo = [], [(v, path)]
     while todo:
         node, p = todo.pop()
