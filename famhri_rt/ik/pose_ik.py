@@ -10,9 +10,11 @@ interior stationary point, residuals ten times inside the tolerances) is
 taken. Any other outcome runs the exact IPOPT solve for that seed, so a
 failure is only ever reported by IPOPT, as before.
 
-Measured on every pose of the appendix plans over 20 seeds (``benchmarks/bench_verify.py
---kinematic``), the Newton answer is within about 1e-5 rad of IPOPT's (IPOPT stops
-at its own barrier tolerance) and costs about 0.3-1 ms against 20-40 ms.
+Measured on the 1564 poses of the appendix plans over 20 seeds: Newton is
+certain on all but 2 (paths that come near a bound), its answer is within
+3e-7 rad of IPOPT's except on 3 poses where IPOPT's iterates wander to another
+minimum (or fail) although a solution lies near the seed, and it costs about
+10 Pinocchio passes (0.3-0.5 ms on a quiet machine) against 20-40 ms.
 
 Caching: both solves are deterministic functions of ``(p*, R*, seed)``, so
 each per-seed answer is kept (least recently used first out, ``cache_size``

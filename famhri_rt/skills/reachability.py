@@ -19,11 +19,12 @@ accepts every step, the plan is accepted. At the first step it would refuse,
 the plan is walked again from its first step by the exact walk, whose findings
 are the verdict (for that step and every earlier one); the rest of the plan
 stays on the exact walk. So every refusal, its code, step, pointer and message
-is the old algorithm's on the same plan. The walks can part only where the old
-one failed to find a solution that exists (IPOPT's iterates wander to another
-minimum, or to a bound, on about 1 pose in 500 of the appendix plans):
-there the fast walk accepts a genuine solution within the limits and above the
-table.
+is the old algorithm's on the same plan. Where both accept, the solutions
+agree to IPOPT's precision (3e-7 rad), so both walks go on from the same
+configuration; they can part only where IPOPT's iterates wander to another
+minimum or to a bound although a solution lies near the seed (3 poses of 1564
+on the appendix plans over 20 seeds): there the fast walk accepts a genuine
+solution within the limits and above the table.
 
 ``solutions`` lists the :class:`~famhri_rt.skills.kinematic_solution.KinematicSolution`
 of the last plan checked, for reuse (``solution_for(segment)``).
@@ -79,6 +80,8 @@ class ReachabilityCheck:
         self._above = np.array([n not in _ON_TABLE for n in self.poser.names])
         self._link7 = self.kin.frame_id("panda_link7")
         self.solutions: list[KinematicSolution] = []  # of the last plan checked
+        self._contexts: list[StepContext] = []  # the steps of the plan so far, for an exact re-walk
+        self._walk: PandaIK | FastPoseIK = self.fast if self.fast is not None else self.ik
 
     def _reset(self) -> None:
         pose = self.kin.tcp_pose(self.start_q)
@@ -88,8 +91,8 @@ class ReachabilityCheck:
     def check_step(self, ctx: StepContext) -> Iterable[Finding]:
         if ctx.index == 0:
             self._reset()
-            self._contexts: list[StepContext] = []
-            self._walk: PandaIK | FastPoseIK = self.fast if self.fast is not None else self.ik
+            self._contexts = []
+            self._walk = self.fast if self.fast is not None else self.ik
         self._contexts.append(ctx)
         findings = list(self._step(ctx, self._walk))
         if not findings or self._walk is self.ik:
