@@ -7,13 +7,23 @@ verifier's kinematic pass, the executor's pre-segment check).
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
+from famhri_rt.appendix import COMMANDS
+from famhri_rt.collision.swept import SweptChecker
+from famhri_rt.dsl.analysis import analyse
+from famhri_rt.executor.segment_check import SegmentChecker
 from famhri_rt.ik.pose_ik import NEWTON_STATUS, FastPoseIK
 from famhri_rt.ik.pose_newton import PoseNewton
+from famhri_rt.kinematics.ik import PandaIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.robot import READY_Q
+from famhri_rt.skills.kinematic_solution import solution_for
+from famhri_rt.skills.reachability import ReachabilityCheck
+from famhri_rt.skills.segment import Segment
 
 DOWN = np.diag([1.0, -1.0, -1.0])
 
@@ -80,3 +90,30 @@ def test_a_path_into_a_bound_is_not_certain() -> None:
     M = kin.tcp_pose(q)
     r = newton.solve(M.translation, M.rotation, READY_Q)
     assert not r.certain
+
+
+def test_drop_in_for_the_executors_pre_segment_check(fast: FastPoseIK) -> None:
+    """The hook for the executor: ``SegmentChecker(FastPoseIK(), ...)`` checks each segment of a verified
+    plan as with ``PandaIK`` (same goal within IPOPT's precision, same sweep), seeded along the path."""
+    from famhri_rt.sim.executor_channels import SimChannels  # a composition root may import the simulation
+    from famhri_rt.sim.world import build_world
+
+
+    scene = SimChannels(build_world("S3", 0)).latest()
+    reach = ReachabilityCheck()
+    a = analyse(json.dumps(COMMANDS["put_on_plate"][1](scene)), scene, extra_checks=[reach])
+    assert a.ok
+    kin = PandaKinematics()
+    exact, quick = SegmentChecker(PandaIK(), SweptChecker(kin)), SegmentChecker(fast, SweptChecker(kin))
+    q = READY_Q.copy()
+    pose = kin.tcp_pose(q)
+    p, R = pose.translation.copy(), pose.rotation.copy()
+    for sol in reach.solutions[:3]:  # the first segments: rise, travel, descend to the grasp
+        seg = Segment("move", sol.name, sol.step, position=sol.position, rotation=sol.rotation)
+        a_chk = exact.check(seg, q, scene, 0.08, p, R)
+        b_chk = quick.check(seg, q, scene, 0.08, p, R)
+        assert a_chk.q_goal is not None and b_chk.q_goal is not None
+        assert np.max(np.abs(a_chk.q_goal - b_chk.q_goal)) < 1e-5
+        assert b_chk.clearance == pytest.approx(a_chk.clearance, abs=1e-4)
+        assert solution_for(reach.solutions, seg) is not None
+        q, p, R = b_chk.q_goal, sol.position, sol.rotation
