@@ -1,9 +1,10 @@
 """The verifier's kinematic pass: every pose the skills will command is reachable.
 
 A plug-in :class:`famhri_rt.dsl.checks.Check`. For each step it compiles the
-step into segments (as the executor will), and solves the casadi/IPOPT IK of
-the end pose of every move segment under the joint limits (with the IK's
-margin), seeded from the previous solution and the ready pose. Findings:
+step into segments (as the executor will), and solves the IK of the end pose
+of every move segment under the joint limits (with the IK's margin), seeded
+from the previous solution, the ready pose, then poses aimed at the target,
+until a solution keeps the arm above the table. Findings:
 
 - FAM401: a pose (grasp, place, carry, tilt, ...) cannot be reached within the joint limits;
 - FAM402: at the IK solution a part of the arm or hand would be below the table top;
