@@ -19,18 +19,23 @@ median and p99 over trusted trials, and over all trials that returned a
 point), the error on the table (mm: the mapped pixel's robot-camera ray cut
 with the table plane, against the true point), how many trusted answers were
 off by more than 10 px (trusted but wrong), and the cost of one call, cold
-(robot features included) and warm (the robot frame's features computed once
-per world with :func:`robot_features`). Renders are not timed. ``--json``
-prints one JSON document with the same figures.
+(robot features included) and warm (the robot frame prepared once per world
+with :func:`prepare_robot_view`), with the load average (1, 5, 15 min) at the
+start and the end. Renders are not timed. ``--json`` prints one JSON document
+with the same figures.
 
-Measured (this machine, 2 shared cores, ``--trials 25``, seed 0, 20 layouts,
-wall time 206 s): trusted 1.00 / 0.96 / 0.96 / 0.64 of the trials at 45 / 90 /
-135 / 180 deg (0.89 in all); error of the trusted answers median 1.04 robot px,
-p99 2.73 px (1.5 mm, p99 3.4 mm on the table); no trusted answer off by more
-than 10 px; the weak ones had 7-8 plane inliers or an extrapolated point (at
-180 deg the arm and the grazing view leave little table around the point).
-One call: median 569 ms cold, 268 ms with the robot frame's features
-precomputed (p99 2.5 s and 1.8 s: the second, dense pass).
+Measured (this machine, 2 cores shared with other jobs, ``--trials 25``, seed 0,
+20 layouts): trusted 1.00 / 0.96 / 0.96 / 0.64 of the trials at 45 / 90 /
+135 / 180 deg (0.89 in all); no trusted answer off by more than 10 px; the
+weak ones had 7-8 plane inliers or an extrapolated point (at 180 deg the arm
+and the grazing view leave little table around the point). Error of the
+trusted answers, before and after SIFT keypoints got their half-pixel offset
+(:data:`famhri_rt.alignment.features.SIFT_OFFSET`; both runs the same code
+otherwise): median 1.04 -> 0.22 robot px, p99 2.73 -> 1.87 px; on the table
+1.5 -> 0.3 mm, p99 3.4 -> 2.4 mm. Per angle, medians 0.70 / 0.95 / 1.28 /
+1.28 -> 0.20 / 0.18 / 0.31 / 0.29 px. The costs of those runs (load average
+13-16, so 5-10x the unloaded figures) say nothing; the alignment's speed is
+measured in ``bench_alignment.py``.
 """
 
 from __future__ import annotations
@@ -60,7 +65,7 @@ from famhri_rt.sim.render import Renderer, camera_pose, place_glasses  # noqa: E
 from famhri_rt.sim.table import TABLE_HEIGHT, TABLE_X, TABLE_Y  # noqa: E402
 from famhri_rt.sim.world import build_world  # noqa: E402
 
-from famhri_rt.alignment import map_table_point, robot_features  # noqa: E402
+from famhri_rt.alignment import map_table_point, prepare_robot_view  # noqa: E402
 
 ANGLES: tuple[int, ...] = (45, 90, 135, 180)
 SCENARIOS: tuple[str, ...] = ("S1", "S2", "S3", "S4")
@@ -109,7 +114,7 @@ def run_world(scenario: str, seed: int, angles: list[int], rng: np.random.Genera
     out = []
     with Renderer(world) as r:
         robot_rgb, robot_seg, T_robot = r.rgb("robot"), r.segmentation("robot"), camera_pose(world, "robot")
-        feats = robot_features(robot_rgb)
+        view = prepare_robot_view(robot_rgb)
         for angle in angles:
             while True:
                 sign = 1.0 if angle % 180 == 0 or rng.random() < 0.5 else -1.0
@@ -133,7 +138,7 @@ def run_world(scenario: str, seed: int, angles: list[int], rng: np.random.Genera
             t0 = time.perf_counter()
             res = map_table_point(human_rgb, robot_rgb, (float(uh[0]), float(uh[1])))
             t1 = time.perf_counter()
-            map_table_point(human_rgb, robot_rgb, (float(uh[0]), float(uh[1])), robot_feats=feats)
+            map_table_point(human_rgb, view, (float(uh[0]), float(uh[1])))
             t2 = time.perf_counter()
             err_px = err_mm = None
             if res.robot_uv is not None:
@@ -179,7 +184,7 @@ def print_table(report: dict[str, object], seed: int) -> None:
     print(f"{'angle':>5} {'trials':>6} {'trusted':>7} {'px med':>7} {'px p99':>7} {'all med':>7} {'all p99':>7} "
           f"{'mm med':>7} {'mm p99':>7} {'wrong':>5} {'cold ms':>8} {'p99':>6} {'warm ms':>8} {'p99':>6}")
     for key, d in report.items():
-        if not isinstance(d, dict):
+        if not isinstance(d, dict) or key == "load":
             continue
         print(f"{key:>5} {d['trials']:>6} {_f(d['trusted'], '.3f'):>7} {_f(d['err_px_trusted_median'], '.2f'):>7} "
               f"{_f(d['err_px_trusted_p99'], '.2f'):>7} {_f(d['err_px_all_median'], '.2f'):>7} "
@@ -188,10 +193,14 @@ def print_table(report: dict[str, object], seed: int) -> None:
               f"{_f(d['cold_ms_p99'], '.0f'):>6} {_f(d['warm_ms_median'], '.0f'):>8} {_f(d['warm_ms_p99'], '.0f'):>6}")
     print("px: robot-image error of trusted answers (all: every answer with a point); mm: the same on the table;")
     print(f"wrong: trusted answers off by more than {WRONG_PX:.0f} px; cold: robot features included; "
-          "warm: robot frame's features precomputed.")
+          "warm: robot frame prepared ahead (prepare_robot_view).")
     reasons = report["all"]["weak_reasons"]  # type: ignore[index]
     if reasons:
         print("weak because: " + "; ".join(reasons))
+    load = report.get("load")
+    if isinstance(load, dict):
+        print("load average (1, 5, 15 min): start " + ", ".join(f"{x:.1f}" for x in load["start"])
+              + "; end " + ", ".join(f"{x:.1f}" for x in load["end"]))
     print(f"wall time {report['wall_s']:.0f} s")
 
 
@@ -213,6 +222,7 @@ def main(argv: list[str] | None = None) -> int:
             plans[worlds[i % len(worlds)]].append(angle)
     rng = np.random.default_rng(args.seed)
     trials: list[Trial] = []
+    load_start = os.getloadavg()
     start = time.perf_counter()
     for n, w in enumerate(worlds, start=1):
         if plans[w]:
@@ -220,6 +230,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"[{n}/{len(worlds)}] {w[0]} seed {w[1]}: {len(trials)} trials, {time.perf_counter() - start:.0f} s",
               file=sys.stderr, flush=True)
     report = summarise(trials, angles, time.perf_counter() - start)
+    report["load"] = {"start": list(load_start), "end": list(os.getloadavg())}
     if args.json:
         print(json.dumps(report))
     else:
