@@ -188,6 +188,28 @@ def test_target_moved_5_cm_before_the_grasp_is_retargeted() -> None:
 
 
 @pytest.mark.slow
+def test_target_moved_while_the_fingers_wait_around_it_is_picked_again() -> None:
+    """Moved after the descend (along the hand's x axis, clear of the open fingers): the pick runs again."""
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        done: list[int] = []
+
+        def hook(k: int) -> None:
+            seg = ex.segment
+            if not done and seg is not None and seg.name == "descend" and ex.ctrl.reference.finished:
+                p = world.data.xpos[world.objects["fruit_1"].body]
+                d = 0.05 * ex.ctrl.reference.state.R[:, 0]
+                faults.move_object(world, "fruit_1", (float(p[0] + d[0]), float(p[1] + d[1]), float(p[2])))
+                done.append(k)
+        ex.on_tick.append(hook)
+
+    steps = [{"action": "open_gripper"}, {"action": "pick", "target": "fruit_1"}, {"action": "close_gripper"}]
+    ex, result, robot = _run(steps, setup=setup)
+    assert result.completed and result.faults == [], result.faults
+    assert ex.retargeted == [(1, "fruit_1")]
+    assert ex.held == "fruit_1"
+
+
+@pytest.mark.slow
 def test_target_moved_out_of_reach_is_refused() -> None:
     steps = [{"action": "open_gripper"}, {"action": "pick", "target": "fruit_1"}, {"action": "close_gripper"}]
     ex, result, robot = _run(steps, setup=_move_target_at_approach((0.6, 0.0, 0.0)))
