@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 
-from famhri_rt.dsl.primitives import Move, MoveTo, Pick, Pour, Put, Rotate, Swap
+from famhri_rt.dsl.primitives import MoveTo, Pick, Pour, Put
 from famhri_rt.dsl.resolve import Resolved, resolve
 from famhri_rt.dsl.scene import Scene
 
@@ -32,7 +32,7 @@ RETARGET_TOLERANCE: float = 0.01
 
 def step_targets(step: object, scene: Scene, held: str | None) -> dict[str, tuple[float, float, float]]:
     """Object ids the step aims at with their centres (m) in ``scene``; empty for steps that aim at none."""
-    if isinstance(step, (Swap, Move, Rotate)) or not isinstance(step, (Pick, Put, Pour, MoveTo)):
+    if not isinstance(step, (Pick, Put, Pour, MoveTo)):  # a swap moves its own targets; moves aim at none
         return {}
     r = resolve(step.target, scene, False)  # type: ignore[arg-type]
     if not isinstance(r, Resolved) or r.kind != "object" or r.object_id is None or r.object_id == held:
