@@ -301,7 +301,7 @@ class Executor:
             fault = Fault(FLT521_EXTERNAL_STOP, k, {"requested_tick": float(req[1])}, req[0])
         if fault is None:
             fault = (self.tracking.check(k, out.command.q, meas.q)
-                     or self.stale.check(k, meas.q, out.command.dq)
+                     or self.stale.check(k, meas.q, out.command.dq, meas.t)
                      or (self.lost.check_width(k, meas.gripper_width) if self.lost is not None else None))
         if fault is None and k % cfg.contact_period == 0:
             fault = self._contact_fault(k)

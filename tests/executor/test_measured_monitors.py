@@ -67,6 +67,15 @@ def test_stale_sensor_needs_commanded_motion() -> None:
     assert faults[4] is not None and faults[4].code == F.FLT523_STALE_SENSOR and faults[4].tick == 104
 
 
+def test_a_reading_whose_clock_stopped_is_stale_even_at_rest() -> None:
+    m = StaleSensorMonitor(stale_ticks=5)
+    for k in range(100):
+        assert m.check(k, READY_Q, np.zeros(7), t_measured=k * 0.001) is None  # at rest, time runs: fine
+    faults = [m.check(100 + k, READY_Q, np.zeros(7), t_measured=0.099) for k in range(5)]
+    assert faults[:4] == [None] * 4
+    assert faults[4] is not None and faults[4].code == F.FLT523_STALE_SENSOR and "time" in faults[4].detail
+
+
 def test_live_readings_are_never_stale() -> None:
     m = StaleSensorMonitor()
     q = READY_Q.copy()

@@ -96,6 +96,10 @@ def _freeze(ex, world, backend, perception):  # type: ignore[no-untyped-def]
     ex.on_tick.append(lambda k: backend.freeze() if k == AT else None)
 
 
+def _freeze_at_rest(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+    ex.on_tick.append(lambda k: backend.freeze() if k == 1500 else None)  # the move is over: holding still
+
+
 def _bias(ex, world, backend, perception):  # type: ignore[no-untyped-def]
     def hook(k: int) -> None:
         if k == AT:
@@ -126,6 +130,7 @@ def _drop(ex, world, backend, perception):  # type: ignore[no-untyped-def]
 
 @pytest.mark.parametrize(("name", "setup", "code", "ticks"), [
     ("frozen sensor", _freeze, "FLT523", (AT + 1, AT + STALE_TICKS + 1)),
+    ("frozen sensor at rest", _freeze_at_rest, "FLT523", (1501, 1500 + STALE_TICKS + 1)),
     ("sensor bias 0.05 rad", _bias, "FLT522", (AT + 1, AT + 2)),
     ("push 100 N on the hand", _push(100.0, "panda_hand"), "FLT522", (AT + 1, AT + 200)),
     ("joint 4 at 10 % torque", _weaken(4), "FLT522", (AT + 1, AT + 200)),
