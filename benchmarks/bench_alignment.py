@@ -2,7 +2,7 @@
 
 Run:  python benchmarks/bench_alignment.py [--trials 100] [--seed 0] [--json]
       [--angles 45,90,135,180] [--worlds-per-scenario K] [--cache DIR] [--log FILE]
-      [--no-warm]
+      [--no-reference] [--threads N]
 
 What it measures
 ----------------
@@ -39,17 +39,26 @@ Trials
 
 Timing
 ------
-"One alignment" is the whole :func:`align` call, robot-view features included
-(cold): median and 99th percentile over all trials. With ``--no-warm`` off
-(default) each trial is also run with the robot frame's features computed
-once per frame (:func:`robot_features`, what a running system does when the
-robot image arrives) and that per-target time is printed too, with how often
-both runs agree. Renders are not timed (about 0.2 s per glasses RGB and 0.2 s
-per segmentation on this CPU); ``--cache DIR`` keeps them on disk for re-runs.
+"One alignment" is the :func:`align` call against the robot frame prepared
+when it arrived (:func:`prepare_robot_view`, once per layout, timed apart as
+"robot frame"): what a running system pays between the end of a word and the
+answer. The same process also runs, on every trial, the path this issue
+started from (the reference): the one-shot ``align(human_rgb, robot_rgb,
+...)`` with the parameters before issue 13 (:data:`REFERENCE_PARAMS`) and its
+matcher (:class:`ReferenceSift`: kd-trees rebuilt at every match), robot-view
+features included ("cold"), and the same with that frame's
+:func:`robot_features` computed ahead ("warm"). Printed: median and 99th
+percentile of each, the ratios of the medians and p99s (reference / prepared
+view, same trials, same load), each path's rate per angle, how often the two
+paths agree, and the load average (1, 5, 15 min) at the start and the end.
+``--no-reference`` skips the reference (its rates are then not printed);
+``--threads N`` sets ``cv2.setNumThreads(N)`` first (default: OpenCV's
+own, one per core). Renders are not timed (about 0.2 s per glasses RGB and
+0.2 s per segmentation on this CPU); ``--cache DIR`` keeps them on disk for re-runs.
 
 Output: the table on stdout, progress on stderr; ``--json`` prints one JSON
 document ``{"45": rate, "90": rate, "135": rate, "180": rate, "timing_ms": {...},
-"details": {...}}``.
+"reference": {...}, "load": {...}, "details": {...}}``.
 """
 
 from __future__ import annotations
@@ -84,8 +93,14 @@ from famhri_rt.sim.world import World, build_world  # noqa: E402
 from famhri_rt.alignment import (  # noqa: E402
     AlignmentParams,
     Candidate,
+    Features,
+    Matches,
+    MatchPass,
+    SiftBackend,
     Target,
     align,
+    match_features,
+    prepare_robot_view,
     robot_features,
 )
 
@@ -99,6 +114,22 @@ TWIN_CATEGORIES: dict[str, tuple[str, ...]] = {"S1": ("pawn",), "S2": ("cup", "f
 MIN_VISIBLE_PX: int = 150
 #: Head poses tried per referred object before another object is drawn.
 MAX_POSE_TRIES: int = 30
+#: The parameters before issue 13 (no human window cap, exit at 30 local inliers): the reference path.
+REFERENCE_PARAMS = AlignmentParams(
+    passes=(MatchPass(robot_scale=0.5, human_scale=1.0, human_min_half=160.0, tilts=(1.0, 0.5, 0.3)),
+            MatchPass(robot_scale=0.7, human_scale=1.0, human_min_half=250.0, tilts=(1.0, 0.5, 0.3), dense=True,
+                      robot_grow=8.0, robot_min_half=300.0)),
+    early_exit_local_inliers=30)
+
+
+class ReferenceSift(SiftBackend):
+    """SIFT as before issue 13: the robot set's kd-trees rebuilt at every match (keypoints carry the half-pixel fix)."""
+
+    def match(self, human: Features, robot: Features) -> Matches:
+        return match_features(human, robot, self.ratio, self.mutual)
+
+
+REFERENCE_BACKEND = ReferenceSift()
 
 
 @dataclass
@@ -124,17 +155,21 @@ class Trial:
     decided_by: str
     confidence: float
     footprint_err_px: float | None
-    cold_ms: float
-    warm_ms: float | None
-    warm_chosen: str | None
+    ms: float
+    tilts: int
+    ref_chosen: str | None
+    ref_plane_ok: bool | None
+    ref_cold_ms: float | None
+    ref_warm_ms: float | None
 
 
 @dataclass
 class RunStats:
-    """Counts across worlds: re-sampled glasses poses, per-frame robot feature times (ms)."""
+    """Counts across worlds: re-sampled glasses poses, per-frame preparation times (ms)."""
 
     resampled: int = 0
     frame_ms: list[float] = field(default_factory=list)
+    ref_frame_ms: list[float] = field(default_factory=list)
 
 
 class RenderCache:
@@ -199,7 +234,7 @@ def _sample_head(rng: np.random.Generator, angle: int) -> HeadPose:
 
 
 def run_world(scenario: str, seed: int, plan: list[int], rng: np.random.Generator, params: AlignmentParams,
-              cache_dir: Path | None, warm: bool, stats: RunStats) -> list[Trial]:
+              cache_dir: Path | None, reference: bool, stats: RunStats) -> list[Trial]:
     """All trials of one world; ``plan`` lists the angle of each trial."""
     world = build_world(scenario, seed)
     cache = RenderCache(world, scenario, seed, cache_dir)
@@ -207,8 +242,13 @@ def run_world(scenario: str, seed: int, plan: list[int], rng: np.random.Generato
         robot_rgb = cache.rgb("robot", "robot")
         robot_dets = detect(world, cache.segmentation("robot", "robot_seg"))
         t0 = time.perf_counter()
-        frame_feats = robot_features(robot_rgb, params=params) if warm else None
-        frame_ms = (time.perf_counter() - t0) * 1e3
+        view = prepare_robot_view(robot_rgb, params)
+        stats.frame_ms.append((time.perf_counter() - t0) * 1e3)
+        ref_feats = None
+        if reference:
+            t0 = time.perf_counter()
+            ref_feats = robot_features(robot_rgb, REFERENCE_BACKEND, REFERENCE_PARAMS)
+            stats.ref_frame_ms.append((time.perf_counter() - t0) * 1e3)
         trials = []
         for angle in plan:
             trial = None
@@ -232,21 +272,23 @@ def run_world(scenario: str, seed: int, plan: list[int], rng: np.random.Generato
                 target = Target(det.box, det.mask)
                 cands = [Candidate(d.id, d.box, d.mask) for d in robot_dets if d.category == category]
                 t1 = time.perf_counter()
-                res = align(human_rgb, robot_rgb, target, cands, params)
-                cold = (time.perf_counter() - t1) * 1e3
-                warm_ms = warm_id = None
-                if frame_feats is not None:
+                res = align(human_rgb, view, target, cands)
+                ms = (time.perf_counter() - t1) * 1e3
+                ref_id = ref_ok = ref_cold = ref_warm = None
+                if ref_feats is not None:
                     t2 = time.perf_counter()
-                    wres = align(human_rgb, robot_rgb, target, cands, params, robot_feats=frame_feats)
-                    warm_ms, warm_id = (time.perf_counter() - t2) * 1e3, wres.object_id
+                    ref = align(human_rgb, robot_rgb, target, cands, REFERENCE_PARAMS, REFERENCE_BACKEND)
+                    t3 = time.perf_counter()
+                    align(human_rgb, robot_rgb, target, cands, REFERENCE_PARAMS, REFERENCE_BACKEND, robot_feats=ref_feats)
+                    t4 = time.perf_counter()
+                    ref_id, ref_ok = ref.object_id, ref.plane_ok
+                    ref_cold, ref_warm = (t3 - t2) * 1e3, (t4 - t3) * 1e3
                 trial = Trial(scenario, seed, angle, head.yaw_deg, head, category, referred, res.object_id,
-                              list(res.candidate_ids), list(res.votes), res.votes_choice, res.weak, res.plane_ok, res.plane_reason, res.plane_inliers,
-                              res.plane_local_inliers, res.decided_by, res.confidence,
-                              _footprint_error(world, referred, res.mapped_footprint), cold,
-                              warm_ms, warm_id)
+                              list(res.candidate_ids), list(res.votes), res.votes_choice, res.weak, res.plane_ok,
+                              res.plane_reason, res.plane_inliers, res.plane_local_inliers, res.decided_by,
+                              res.confidence, _footprint_error(world, referred, res.mapped_footprint), ms,
+                              len(res.tilts_tried), ref_id, ref_ok, ref_cold, ref_warm)
             trials.append(trial)
-        if warm:
-            stats.frame_ms.append(frame_ms)
         return trials
     finally:
         cache.close()
@@ -272,11 +314,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--worlds-per-scenario", type=int, default=0, help="layouts per scenario (default trials/20)")
     ap.add_argument("--cache", type=Path, default=None, help="directory keeping renders between runs")
     ap.add_argument("--log", type=Path, default=None, help="write one JSON line per trial")
-    ap.add_argument("--no-warm", action="store_true", help="skip the run with precomputed robot-frame features")
+    ap.add_argument("--no-reference", action="store_true", help="skip the reference path (before issue 13)")
+    ap.add_argument("--threads", type=int, default=None, help="cv2.setNumThreads(N) first (default: OpenCV's)")
     args = ap.parse_args(argv)
     angles = [int(a) for a in args.angles.split(",") if a.strip()]
     if args.trials < 1 or not angles:
         ap.error("--trials must be >= 1 and --angles non-empty")
+    if args.threads is not None:
+        if args.threads < 0:
+            ap.error("--threads must be >= 0")
+        cv2.setNumThreads(args.threads)
+    load_start = os.getloadavg()
     k = args.worlds_per_scenario or max(1, math.ceil(args.trials / 20))
     worlds = [(s, 1000 * args.seed + j) for j in range(k) for s in SCENARIOS]
     # spread each angle's trials evenly over the worlds
@@ -290,7 +338,7 @@ def main(argv: list[str] | None = None) -> int:
     stats = RunStats()
     start = time.perf_counter()
     for n, (scenario, seed) in enumerate(worlds, start=1):
-        trials += run_world(scenario, seed, plans[(scenario, seed)], rng, params, args.cache, not args.no_warm,
+        trials += run_world(scenario, seed, plans[(scenario, seed)], rng, params, args.cache, not args.no_reference,
                             stats)
         done = len(trials)
         ok = sum(t.chosen == t.referred for t in trials)
@@ -302,6 +350,7 @@ def main(argv: list[str] | None = None) -> int:
             for t in trials:
                 fh.write(json.dumps(dict(t.__dict__, head=t.head.__dict__)) + "\n")
     report = summarise(trials, angles, stats, wall)
+    report["load"] = {"start": list(load_start), "end": list(os.getloadavg()), "cv2_threads": cv2.getNumThreads()}
     if args.json:
         print(json.dumps(report))
     else:
@@ -315,13 +364,33 @@ def _percentiles(values: list[float]) -> dict[str, float | None]:
     return {"median": float(np.median(values)), "p99": float(np.percentile(values, 99))}
 
 
+def _ratio(a: float | None, b: float | None) -> float | None:
+    return a / b if a is not None and b else None
+
+
 def summarise(trials: list[Trial], angles: list[int], stats: RunStats, wall: float) -> dict[str, object]:
-    """The ``--json`` document: rate per angle, timing, and the details of the table."""
+    """The ``--json`` document: rate per angle, timing, the reference path, and the details of the table."""
     by_angle = {a: [t for t in trials if t.angle == a] for a in angles}
-    cold = _percentiles([t.cold_ms for t in trials])
-    warm = _percentiles([t.warm_ms for t in trials if t.warm_ms is not None])
-    timing = {"median": cold["median"], "p99": cold["p99"], "warm_median": warm["median"], "warm_p99": warm["p99"],
-              "robot_frame_features_median": _percentiles(stats.frame_ms)["median"]}
+    ours = _percentiles([t.ms for t in trials])
+    timing = {"median": ours["median"], "p99": ours["p99"],
+              "robot_frame_median": _percentiles(stats.frame_ms)["median"],
+              "tilts_mean": float(np.mean([t.tilts for t in trials])) if trials else None}
+    with_ref = [t for t in trials if t.ref_cold_ms is not None]
+    reference: dict[str, object] = {}
+    if with_ref:
+        cold = _percentiles([t.ref_cold_ms for t in with_ref])  # type: ignore[misc]
+        warm = _percentiles([t.ref_warm_ms for t in with_ref])  # type: ignore[misc]
+        reference = {
+            **{str(a): _rate(ts, lambda t: t.ref_chosen == t.referred) for a, ts in by_angle.items()},
+            "plane_trusted": {str(a): _rate(ts, lambda t: bool(t.ref_plane_ok)) for a, ts in by_angle.items()},
+            "cold_median": cold["median"], "cold_p99": cold["p99"],
+            "warm_median": warm["median"], "warm_p99": warm["p99"],
+            "robot_frame_median": _percentiles(stats.ref_frame_ms)["median"],
+            "ratio_cold_median": _ratio(cold["median"], ours["median"]),
+            "ratio_cold_p99": _ratio(cold["p99"], ours["p99"]),
+            "ratio_warm_median": _ratio(warm["median"], ours["median"]),
+            "ratio_warm_p99": _ratio(warm["p99"], ours["p99"]),
+            "agreement": _rate(with_ref, lambda t: t.ref_chosen == t.chosen)}
     details: dict[str, object] = {}
     for a, ts in by_angle.items():
         wrong = [t for t in ts if t.chosen != t.referred]
@@ -330,16 +399,16 @@ def summarise(trials: list[Trial], angles: list[int], stats: RunStats, wall: flo
             "votes_only": float(np.mean([_votes_credit(t) for t in ts])) if ts else None,
             "no_votes": _rate(ts, lambda t: sum(t.votes) == 0),
             "plane_trusted": _rate(ts, lambda t: t.plane_ok), "weak": _rate(ts, lambda t: t.weak),
-            "wrong": len(wrong), "wrong_flagged_weak": sum(t.weak for t in wrong)}
+            "wrong": len(wrong), "wrong_flagged_weak": sum(t.weak for t in wrong),
+            "ms_median": _percentiles([t.ms for t in ts])["median"]}
     errors = [t.footprint_err_px for t in trials if t.footprint_err_px is not None]
     details["footprint_error_px"] = {**_percentiles(errors),
                                      "p90": float(np.percentile(errors, 90)) if errors else None}
     details["resampled_poses"] = stats.resampled
-    details["warm_agreement"] = _rate([t for t in trials if t.warm_chosen is not None],
-                                      lambda t: t.warm_chosen == t.chosen)
     details["wall_s"] = wall
     out: dict[str, object] = {str(a): _rate(ts, lambda t: t.chosen == t.referred) for a, ts in by_angle.items()}
     out["timing_ms"] = timing
+    out["reference"] = reference
     out["details"] = details
     return out
 
@@ -348,32 +417,42 @@ def print_table(report: dict[str, object], trials: int, worlds: int, seed: int) 
     """The human-readable table of :func:`summarise`'s report."""
     details: dict = report["details"]  # type: ignore[assignment]
     timing: dict = report["timing_ms"]  # type: ignore[assignment]
+    ref: dict = report["reference"]  # type: ignore[assignment]
+    load: dict = report.get("load", {})  # type: ignore[assignment]
     print(f"Multi-view alignment, {trials} trials per angle, {worlds} layouts (S1-S4), seed {seed}")
-    print(f"{'angle':>5} {'trials':>6} {'ours':>6} {'paper':>6} {'QR':>6} {'votes':>6} {'novote':>6} "
-          f"{'plane':>6} {'weak':>6} {'wrong':>6}")
+    print(f"{'angle':>5} {'trials':>6} {'ours':>6} {'ref':>6} {'paper':>6} {'QR':>6} {'votes':>6} {'novote':>6} "
+          f"{'plane':>6} {'weak':>6} {'wrong':>6} {'ms':>6}")
     for key, d in details.items():
         if not key.isdigit():
             continue
         a = int(key)
         paper = f"{PAPER[a]:.2f}" if a in PAPER else "-"
         qr = f"{PAPER_QR[a]:.2f}" if a in PAPER_QR else "-"
-        print(f"{a:>5} {d['trials']:>6} {report[key]:>6.3f} {paper:>6} {qr:>6} {d['votes_only']:>6.3f} "
+        r = f"{ref[key]:.3f}" if key in ref else "-"
+        print(f"{a:>5} {d['trials']:>6} {report[key]:>6.3f} {r:>6} {paper:>6} {qr:>6} {d['votes_only']:>6.3f} "
               f"{d['no_votes']:>6.3f} {d['plane_trusted']:>6.3f} {d['weak']:>6.3f} "
-              f"{d['wrong']:>3}/{d['wrong_flagged_weak']:<2}")
-    print("ours: our combined decision; paper: the paper's SuperGlue box count; QR: the paper's QR-marker baseline;")
-    print("votes: the paper's rule (most box votes, ties at random) with our SIFT matches on the same trials;")
+              f"{d['wrong']:>3}/{d['wrong_flagged_weak']:<2} {d['ms_median']:>6.0f}")
+    print("ours: our combined decision, robot frame prepared ahead; ref: the same trials through the path before")
+    print("issue 13 (one-shot call, REFERENCE_PARAMS); paper: the paper's SuperGlue box count; QR: its QR-marker")
+    print("baseline; votes: the paper's rule (most box votes, ties at random) with our SIFT matches on the same trials;")
     print("novote: trials without a single box vote; plane: table homography trusted; weak: flagged too weak;")
-    print("wrong: wrong answers / of them flagged weak.")
+    print("wrong: wrong answers / of them flagged weak; ms: median of one call.")
     fe = details["footprint_error_px"]
     if fe["median"] is not None:
         print(f"mapped footprint vs true contact centre (evaluation only, robot px): median {fe['median']:.1f}, "
               f"p90 {fe['p90']:.1f}, p99 {fe['p99']:.1f}")
-    print(f"one alignment (cold, robot features included): median {timing['median']:.0f} ms, "
-          f"p99 {timing['p99']:.0f} ms")
-    if timing["warm_median"] is not None:
-        print(f"one alignment with the robot frame's features precomputed: median {timing['warm_median']:.0f} ms, "
-              f"p99 {timing['warm_p99']:.0f} ms (features once per frame, both passes: median "
-              f"{timing['robot_frame_features_median']:.0f} ms; same answer as cold in {details['warm_agreement']:.3f})")
+    print(f"one alignment, robot frame prepared ahead: median {timing['median']:.1f} ms, p99 {timing['p99']:.1f} ms "
+          f"({timing['tilts_mean']:.2f} tilts per call; preparing a robot frame: median "
+          f"{timing['robot_frame_median']:.0f} ms, once per frame)")
+    if ref:
+        print(f"reference, one-shot (robot features included): median {ref['cold_median']:.1f} ms, p99 "
+              f"{ref['cold_p99']:.1f} ms: {ref['ratio_cold_median']:.1f}x / {ref['ratio_cold_p99']:.1f}x ours")
+        print(f"reference, robot_features ahead: median {ref['warm_median']:.1f} ms, p99 {ref['warm_p99']:.1f} ms: "
+              f"{ref['ratio_warm_median']:.1f}x / {ref['ratio_warm_p99']:.1f}x ours; same answer as ours in "
+              f"{ref['agreement']:.3f}")
+    if load:
+        print(f"load average (1, 5, 15 min): start {', '.join(f'{x:.1f}' for x in load['start'])}; end "
+              f"{', '.join(f'{x:.1f}' for x in load['end'])}; OpenCV threads {load['cv2_threads']}")
     print(f"re-sampled glasses poses (referred object not seen): {details['resampled_poses']}; "
           f"wall time {details['wall_s']:.0f} s")
 

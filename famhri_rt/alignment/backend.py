@@ -23,7 +23,7 @@ import numpy as np
 
 from famhri_rt.alignment.features import SIFT_OFFSET, Features, detect_features
 from famhri_rt.alignment.geometry import Rect
-from famhri_rt.alignment.matching import Matches, match_features
+from famhri_rt.alignment.matching import KnnIndex, Matches, descriptor_norm, match_features
 
 __all__ = ["MatcherBackend", "OrbBackend", "SiftBackend"]
 
@@ -70,6 +70,7 @@ class SiftBackend:
     name: str = "sift"
     _detector: cv2.SIFT = field(init=False, repr=False)
     _dense: cv2.SIFT = field(init=False, repr=False)
+    _index: KnnIndex | None = field(default=None, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._detector = cv2.SIFT_create(nfeatures=self.max_features, nOctaveLayers=self.octave_layers,
@@ -84,8 +85,17 @@ class SiftBackend:
                                offset=SIFT_OFFSET)
 
     def match(self, human: Features, robot: Features) -> Matches:
-        """Ratio test (and mutual check) on RootSIFT distances."""
-        return match_features(human, robot, self.ratio, self.mutual)
+        """Ratio test (and mutual check) on RootSIFT distances.
+
+        The kd-trees of the last robot set matched are kept: the tilts of a
+        pass, and the targets of one category against a prepared robot view
+        (which hands out the same window subset), search them without a rebuild.
+        """
+        index = self._index
+        if index is None or index.train is not robot.descriptors:
+            index = KnnIndex(robot.descriptors, descriptor_norm(robot))
+            self._index = index
+        return match_features(human, robot, self.ratio, self.mutual, index)
 
 
 @dataclass

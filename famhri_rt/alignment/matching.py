@@ -19,7 +19,7 @@ import numpy as np
 
 from famhri_rt.alignment.features import Features
 
-__all__ = ["Matches", "match_features", "ratio_test"]
+__all__ = ["KnnIndex", "Matches", "descriptor_norm", "match_features", "ratio_test"]
 
 
 @dataclass(frozen=True)
@@ -69,27 +69,50 @@ _FLANN_INDEX = {"algorithm": 1, "trees": 4}
 _FLANN_SEARCH = {"checks": 32}
 
 
-def _knn(query: np.ndarray, train: np.ndarray, norm: int, k: int) -> tuple[np.ndarray, np.ndarray]:
-    """Indices and distances ``(Nq, k)`` of the ``k`` nearest train rows (inf/-1 where missing).
+class KnnIndex:
+    """Nearest-neighbour search over one set of train descriptors, built on first use and then kept.
 
-    Exact brute force for binary descriptors and small sets; FLANN kd-trees
-    for many float descriptors (distances are then L2, as with brute force;
-    OpenCV's thread RNG is reset to ``FLANN_SEED`` first, for repeatable answers).
+    FLANN kd-trees (OpenCV's thread RNG reset to ``FLANN_SEED`` before the build,
+    so a rebuilt index is the same index) for at least ``FLANN_MIN_TRAIN`` float
+    descriptors, exact brute force otherwise. Matching several query sets against
+    one robot set (the tilts of a pass, the targets of one category in one frame)
+    builds the trees once: the answers are those of a fresh build each time.
     """
-    idx = np.full((len(query), k), -1, dtype=np.int64)
-    dist = np.full((len(query), k), np.inf)
-    if len(query) == 0 or len(train) == 0:
+
+    def __init__(self, train: np.ndarray, norm: int) -> None:
+        self.train = train
+        self.norm = norm
+        self._matcher: cv2.DescriptorMatcher | None = None
+
+    def _built(self) -> cv2.DescriptorMatcher:
+        if self._matcher is None:
+            if self.norm == cv2.NORM_L2 and len(self.train) >= FLANN_MIN_TRAIN:
+                cv2.setRNGSeed(FLANN_SEED)
+                m: cv2.DescriptorMatcher = cv2.FlannBasedMatcher(_FLANN_INDEX, _FLANN_SEARCH)
+                m.add([np.ascontiguousarray(self.train, np.float32)])
+            else:
+                m = cv2.BFMatcher(self.norm)
+                m.add([np.ascontiguousarray(self.train)])
+            m.train()
+            self._matcher = m
+        return self._matcher
+
+    def knn(self, query: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """Indices and distances ``(Nq, k)`` of the ``k`` nearest train rows (-1 / inf where missing)."""
+        idx = np.full((len(query), k), -1, dtype=np.int64)
+        dist = np.full((len(query), k), np.inf)
+        if len(query) == 0 or len(self.train) == 0:
+            return idx, dist
+        q = np.ascontiguousarray(query, np.float32) if self.norm == cv2.NORM_L2 else np.ascontiguousarray(query)
+        for i, row in enumerate(self._built().knnMatch(q, k=min(k, len(self.train)))):
+            for j, m in enumerate(row):
+                idx[i, j], dist[i, j] = m.trainIdx, m.distance
         return idx, dist
-    if norm == cv2.NORM_L2 and len(train) >= FLANN_MIN_TRAIN:
-        cv2.setRNGSeed(FLANN_SEED)
-        matcher: cv2.DescriptorMatcher = cv2.FlannBasedMatcher(_FLANN_INDEX, _FLANN_SEARCH)
-        query, train = np.ascontiguousarray(query, np.float32), np.ascontiguousarray(train, np.float32)
-    else:
-        matcher = cv2.BFMatcher(norm)
-    for i, row in enumerate(matcher.knnMatch(query, train, k=min(k, len(train)))):
-        for j, m in enumerate(row):
-            idx[i, j], dist[i, j] = m.trainIdx, m.distance
-    return idx, dist
+
+
+def _knn(query: np.ndarray, train: np.ndarray, norm: int, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """Indices and distances ``(Nq, k)`` of the ``k`` nearest train rows, through a one-use :class:`KnnIndex`."""
+    return KnnIndex(train, norm).knn(query, k)
 
 
 def _nearest_rows(rows: np.ndarray, pool: np.ndarray, norm: int) -> np.ndarray:
@@ -103,17 +126,26 @@ def _nearest_rows(rows: np.ndarray, pool: np.ndarray, norm: int) -> np.ndarray:
     return idx[:, 0]
 
 
-def match_features(human: Features, robot: Features, ratio: float = 0.8, mutual: bool = True) -> Matches:
+def descriptor_norm(features: Features) -> int:
+    """OpenCV's norm for the descriptors of ``features``."""
+    return cv2.NORM_L2 if features.norm == "l2" else cv2.NORM_HAMMING
+
+
+def match_features(human: Features, robot: Features, ratio: float = 0.8, mutual: bool = True,
+                   index: KnnIndex | None = None) -> Matches:
     """Human-to-robot matches that pass the ratio test (and, with ``mutual``, the mutual check).
 
-    The mutual check runs on the survivors of the ratio test only: for each
-    kept pair ``(a, b1)`` it searches ``b1``'s nearest neighbour among all
-    human-view descriptors, exactly.
+    ``index`` is a :class:`KnnIndex` over ``robot.descriptors`` kept from an
+    earlier call (built here otherwise). The mutual check runs on the
+    survivors of the ratio test only: for each kept pair ``(a, b1)`` it
+    searches ``b1``'s nearest neighbour among all human-view descriptors, exactly.
     """
     if len(human) == 0 or len(robot) == 0:
         return Matches.empty()
-    norm = cv2.NORM_L2 if human.norm == "l2" else cv2.NORM_HAMMING
-    idx, dist = _knn(human.descriptors, robot.descriptors, norm, 2)
+    norm = descriptor_norm(human)
+    if index is None or index.train is not robot.descriptors:
+        index = KnnIndex(robot.descriptors, norm)
+    idx, dist = index.knn(human.descriptors, 2)
     keep = (idx[:, 0] >= 0) & ratio_test(dist[:, 0], dist[:, 1], ratio)
     q = np.flatnonzero(keep)
     t = idx[q, 0]
