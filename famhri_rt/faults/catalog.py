@@ -11,9 +11,8 @@ lands inside the moment, not on its first tick.
 Where a fault applies:
 
 - only while the arm moves: the obstacle (approach, carry: horizontal or
-  vertical travel it can be put ahead of), the frozen sensor (a freeze is only
-  seen under commanded motion), the perception dropout (the scene only
-  matters to moves and step compilation);
+  vertical travel it can be put ahead of), the perception dropout (the scene
+  only matters to moves and step compilation);
 - only while holding: the slipping pads (carry, pour);
 - once per plan: the jammed gripper (grasp), the moved and the unreachable
   target (approach, before the grasp), the sensor noise (from the start, at
@@ -58,7 +57,7 @@ _TYPES: tuple[FaultType, ...] = (
     FaultType("target_out_of_reach", ("approach",), inj.target_out_of_reach),
     FaultType("sensor_bias", MOMENTS, inj.sensor_bias),
     FaultType("sensor_noise", ("rest",), inj.sensor_noise),
-    FaultType("sensor_frozen", _MOVING, inj.sensor_frozen),
+    FaultType("sensor_frozen", MOMENTS, inj.sensor_frozen),
     FaultType("single_overrun", MOMENTS, inj.single_overrun),
     FaultType("consecutive_misses", MOMENTS, inj.consecutive_misses),
     FaultType("hard_overrun", MOMENTS, inj.hard_overrun),
