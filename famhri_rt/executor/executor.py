@@ -271,7 +271,11 @@ class Executor:
         return scene
 
     def _tick(self) -> None:
-        """One period: controller, command, deadline, physics/pacing, measured state, hooks, checks."""
+        """One period: controller, command, physics/pacing, measured state, hooks, checks.
+
+        The tick's compute time (deadline rule, recorder) is the controller's
+        and the measured-state monitors', never the physics step or the pacing.
+        """
         k, cfg, inj = self.k, self.cfg, self.inject
         t0 = time.perf_counter()
         out = self.ctrl.tick(k)
@@ -287,7 +291,14 @@ class Executor:
         late = self.clock.wait(k)
         self.rec.lateness.append(late)
         self.robot.step()
+        t1 = time.perf_counter()
         meas = self.measured = self.robot.read_state()
+        measured_fault = None
+        if out.fault is None:  # the measured state against what was commanded (counted in the tick's compute time)
+            measured_fault = (self.tracking.check(k, out.command.q, meas.q)
+                              or self.stale.check(k, meas.q, out.command.dq, meas.t)
+                              or (self.lost.check_width(k, meas.gripper_width) if self.lost is not None else None))
+        compute += time.perf_counter() - t1
         seg = self.segment
         tcp = self.probe.tcp_position() if self.probe is not None else None
         st_t = k * cfg.dt
@@ -299,10 +310,7 @@ class Executor:
         fault = out.fault or self.deadline.check(k, compute, injected, inj.compute_times.get(k))
         if fault is None and (req := self._stop.pending()) is not None:
             fault = Fault(FLT521_EXTERNAL_STOP, k, {"requested_tick": float(req[1])}, req[0])
-        if fault is None:
-            fault = (self.tracking.check(k, out.command.q, meas.q)
-                     or self.stale.check(k, meas.q, out.command.dq, meas.t)
-                     or (self.lost.check_width(k, meas.gripper_width) if self.lost is not None else None))
+        fault = fault or measured_fault
         if fault is None and k % cfg.contact_period == 0:
             fault = self._contact_fault(k)
         if fault is not None:
