@@ -53,7 +53,9 @@ view, same trials, same load), each path's rate per angle, how often the two
 paths agree, and the load average (1, 5, 15 min) at the start and the end.
 ``--no-reference`` skips the reference (its rates are then not printed);
 ``--threads N`` sets ``cv2.setNumThreads(N)`` first (default: OpenCV's
-own, one per core). Renders are not timed (about 0.2 s per glasses RGB and
+own, one per core). The prepared-view figures are also given in units of
+one ``pink.solve_ik`` call (``benchmarks/speed_unit.py``, timed at the start
+and the end of the run), which travel across machines and loads. Renders are not timed (about 0.2 s per glasses RGB and
 0.2 s per segmentation on this CPU); ``--cache DIR`` keeps them on disk for re-runs.
 
 Output: the table on stdout, progress on stderr; ``--json`` prints one JSON
@@ -89,6 +91,7 @@ from famhri_rt.sim.perception import Detection, detect  # noqa: E402
 from famhri_rt.sim.render import Renderer, camera_pose, place_glasses  # noqa: E402
 from famhri_rt.sim.table import TABLE_HEIGHT  # noqa: E402
 from famhri_rt.sim.world import World, build_world  # noqa: E402
+from speed_unit import MissingBenchExtra, measure_unit  # noqa: E402
 
 from famhri_rt.alignment import (  # noqa: E402
     AlignmentParams,
@@ -325,6 +328,11 @@ def main(argv: list[str] | None = None) -> int:
             ap.error("--threads must be >= 0")
         cv2.setNumThreads(args.threads)
     load_start = os.getloadavg()
+    units = []
+    try:
+        units.append(measure_unit(1000).median_ms)
+    except MissingBenchExtra as exc:
+        print(f"no pink.solve_ik unit: {exc}", file=sys.stderr)
     k = args.worlds_per_scenario or max(1, math.ceil(args.trials / 20))
     worlds = [(s, 1000 * args.seed + j) for j in range(k) for s in SCENARIOS]
     # spread each angle's trials evenly over the worlds
@@ -351,6 +359,12 @@ def main(argv: list[str] | None = None) -> int:
                 fh.write(json.dumps(dict(t.__dict__, head=t.head.__dict__)) + "\n")
     report = summarise(trials, angles, stats, wall)
     report["load"] = {"start": list(load_start), "end": list(os.getloadavg()), "cv2_threads": cv2.getNumThreads()}
+    if units:
+        units.append(measure_unit(1000).median_ms)
+        unit = float(np.mean(units))
+        timing: dict = report["timing_ms"]  # type: ignore[assignment]
+        report["pink_unit"] = {"ms": unit, "start_ms": units[0], "end_ms": units[1],
+                               "median_units": timing["median"] / unit, "p99_units": timing["p99"] / unit}
     if args.json:
         print(json.dumps(report))
     else:
@@ -450,6 +464,10 @@ def print_table(report: dict[str, object], trials: int, worlds: int, seed: int) 
         print(f"reference, robot_features ahead: median {ref['warm_median']:.1f} ms, p99 {ref['warm_p99']:.1f} ms: "
               f"{ref['ratio_warm_median']:.1f}x / {ref['ratio_warm_p99']:.1f}x ours; same answer as ours in "
               f"{ref['agreement']:.3f}")
+    unit: dict | None = report.get("pink_unit")  # type: ignore[assignment]
+    if unit:
+        print(f"in pink.solve_ik units ({unit['ms']:.3f} ms, mean of the start and the end): median "
+              f"{unit['median_units']:.0f}, p99 {unit['p99_units']:.0f}")
     if load:
         print(f"load average (1, 5, 15 min): start {', '.join(f'{x:.1f}' for x in load['start'])}; end "
               f"{', '.join(f'{x:.1f}' for x in load['end'])}; OpenCV threads {load['cv2_threads']}")
