@@ -16,8 +16,9 @@ was: every pose solved cold by IPOPT (:class:`~famhri_rt.kinematics.ik.PandaIK`)
 from each seed in turn. The default walk runs the same seed sequence through
 :class:`~famhri_rt.ik.pose_ik.FastPoseIK` (a Gauss-Newton solve of the same
 cost, taken only when certain, else IPOPT for that seed). As long as it
-accepts every step, the plan is accepted. At the first step it would refuse,
-the plan is walked again from its first step by the exact walk, whose findings
+accepts every step, the plan is accepted. At the first step it would refuse
+(or at the first pose where a seed fails, which only IPOPT can say), the plan
+is walked again from its first step by the exact walk, whose findings
 are the verdict (for that step and every earlier one); the rest of the plan
 stays on the exact walk. So every refusal, its code, step, pointer and message
 is the old algorithm's on the same plan. Where both accept, the solutions
@@ -156,6 +157,8 @@ class ReachabilityCheck:
         for seed in [*seeds, *extra]:
             r = ik.solve(p, R, [seed])
             if not r.success:
+                if ik is not self.ik:
+                    return r, -np.inf  # IPOPT failed on a seed: the exact walk will go on from here
                 best = best or (r, -np.inf)
                 continue
             low = self._lowest(r.q)
