@@ -20,6 +20,11 @@ Stages, each timed on the wall clock (ms) and recorded as a :class:`~.outcome.St
    (static and kinematic), regenerated on diagnostics;
 5. ``execution``: the executor runs the plan.
 
+A streaming input (:mod:`.stream`) may hand :meth:`Interaction.run` the robot
+view prepared when its frame arrived and a :class:`~.memo.Memo` of fusion and
+alignment results computed while the user spoke; the stages then take them
+from there (a miss computes as usual, so the result is the same).
+
 The outcome (:class:`~.outcome.InteractionOutcome`) says what was referred,
 the plan, the confirmations, the times, and the first stage that failed with
 a sentence a user understands. Nothing here raises on what the user said or
@@ -32,6 +37,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 
 from famhri_rt.agents import CommandAgent, PlanningAgent, PlanRequest, request_of
 from famhri_rt.agents.contracts import STUFF, CommandAnalysis
@@ -42,10 +49,16 @@ from .cell import ExecutorCell
 from .confirm import Confirmation, confirm
 from .gaze_window import mention_words
 from .human_choice import HumanChoice, PlaceChoice, choose, choose_place
-from .interfaces import Confirmer, Detector, FrameSource
+from .interfaces import Confirmer, Detection, Detector, Frame, FrameSource
+from .memo import Memo
 from .outcome import InteractionOutcome, Stage, TargetReport
 from .recording import Recording
 from .robot_choice import RobotChoice, RobotView, align_object, table_point
+
+
+def table_key(uv: np.ndarray) -> tuple[float, float]:
+    """A glasses pixel (px) as a memo key (rounded to 1e-6 px)."""
+    return round(float(uv[0]), 6), round(float(uv[1]), 6)
 
 
 @dataclass
@@ -59,6 +72,7 @@ class Interaction:
     confirmer: Confirmer
     execute: bool = True
     stages: list[Stage] = field(default_factory=list)
+    memo: Memo = field(default_factory=Memo)
 
     def _timed(self, name: str, fn: Any, *args: Any, target: int | None = None) -> Any:
         t0 = time.perf_counter()
@@ -73,9 +87,39 @@ class Interaction:
         self.stages[-1] = Stage(last.name, max(0.0, last.ms - frame_ms - detect_ms), target=last.target)
         self.stages += [Stage("frames", frame_ms, target=target), Stage("detection", detect_ms, target=target)]
 
-    def run(self, rec: Recording, frames: FrameSource) -> InteractionOutcome:
-        """Run the interaction of ``rec`` (see the module docstring)."""
+    def robot_view(self) -> RobotView:
+        """The robot camera's frame now, its detections (every category) and the scene (a ``robot_view`` stage)."""
+        frame = self.cell.frame()
+        dets = self._timed("robot_view", self.detector.detect, frame, None, "robot")
+        return RobotView(frame, dets, self.cell.scene())
+
+    def fuse_object(self, rec: Recording, frames: FrameSource, first: int, last: int, category: str,
+                    rejected: tuple[str, ...] = ()) -> HumanChoice:
+        """Rules C1-C3 on words ``[first, last]`` (:func:`.human_choice.choose`), from the memo when it has them."""
+        hit = self.memo.take(("object", first, last, category, rejected))
+        return hit if hit is not None else choose(rec, frames, self.detector, first, category, rejected,
+                                                  FusionParams(), last)
+
+    def fuse_place(self, rec: Recording, frames: FrameSource, first: int, last: int) -> PlaceChoice:
+        """The point looked at on words ``[first, last]`` (:func:`.human_choice.choose_place`), memo first."""
+        hit = self.memo.take(("place", first, last))
+        return hit if hit is not None else choose_place(rec, frames, self.detector, first, last, FusionParams())
+
+    def align_object(self, human: Frame, target: Detection, category: str, view: RobotView) -> RobotChoice:
+        """The robot-view object of a human-view detection (:func:`.robot_choice.align_object`), memo first."""
+        hit = self.memo.take(("align", human.t_us, target.id, category))
+        return hit if hit is not None else align_object(human, target, category, view)
+
+    def table_point(self, human: Frame, uv: np.ndarray, view: RobotView, objects: list[Detection]) -> RobotChoice:
+        """The table point of a glasses pixel (:func:`.robot_choice.table_point`), memo first."""
+        hit = self.memo.take(("table", human.t_us, *table_key(uv)))
+        return hit if hit is not None else table_point(human, uv, view, objects)
+
+    def run(self, rec: Recording, frames: FrameSource, view: RobotView | None = None,
+            memo: Memo | None = None) -> InteractionOutcome:
+        """Run the interaction of ``rec`` (see the module docstring); ``view`` and ``memo`` from a stream."""
         self.stages = []
+        self.memo = memo if memo is not None else Memo()
         out = InteractionOutcome(speech_s=rec.speech_span_s)
         scene = self.cell.scene()
         categories = sorted({o.category for o in scene.objects})
@@ -86,10 +130,8 @@ class Interaction:
         out.analysis = cmd.analysis
         if not cmd.analysis.distinct():
             return out.fail("command", "I did not hear anything for me to act on")
-        frame = self.cell.frame()
-        dets = self._timed("robot_view", self.detector.detect, frame, None, "robot")
-        view = RobotView(frame, dets, scene)
-        out.robot_frame, out.robot_detections = frame, dets  # what the objects were aligned in, for the episode
+        view = view if view is not None else self.robot_view()
+        out.robot_frame, out.robot_detections = view.frame, view.detections  # what the objects were aligned in
         taken: dict[int, list[str]] = {}  # plural mention (word index) -> human labels already chosen
         for k, i in enumerate(cmd.analysis.distinct()):
             others = {t.choice.object_id for t in out.targets if t.choice is not None and t.choice.object_id}
@@ -124,8 +166,8 @@ class Interaction:
         rejected = list(taken.get(t.index, []))
         while True:
             first, last = mention_words(rec.words, t.index, t.start, t.end)  # the mention's window dt
-            human: HumanChoice = self._timed("fusion", choose, rec, frames, self.detector, first, t.category,
-                                             tuple(rejected), FusionParams(), last, target=i)
+            human: HumanChoice = self._timed("fusion", self.fuse_object, rec, frames, first, last, t.category,
+                                             tuple(rejected), target=i)
             self._split(human.frame_ms, human.detect_ms, i)
             report.windows.append(human.window.as_list())
             report.frames.append(human.window.frame)
@@ -138,7 +180,7 @@ class Interaction:
                     " among the ones I showed" if d.reason == "all_rejected" else " where you looked"))
             labels = [d.id] if isinstance(d, Select) else list(d.candidates) if isinstance(d, AskEach) else []
             for label in labels:
-                choice = self._timed("alignment", align_object, human.window.frame, human.detection(label),
+                choice = self._timed("alignment", self.align_object, human.window.frame, human.detection(label),
                                      t.category, view, target=i)
                 if choice.object_id is None or choice.object_id in others:
                     rejected.append(label)
@@ -158,8 +200,7 @@ class Interaction:
     def _place(self, rec: Recording, frames: FrameSource, span: tuple[int, int], view: RobotView,
                report: TargetReport) -> TargetReport:
         first, last = span
-        place: PlaceChoice = self._timed("fusion", choose_place, rec, frames, self.detector, first, last,
-                                         FusionParams(), target=report.index)
+        place: PlaceChoice = self._timed("fusion", self.fuse_place, rec, frames, first, last, target=report.index)
         self._split(place.frame_ms, place.detect_ms, report.index)
         report.windows.append(place.window.as_list())
         report.frames.append(place.window.frame)
@@ -169,8 +210,8 @@ class Interaction:
         p = place.point
         report.decisions.append({"decision": "place", "uv": [round(float(x), 2) for x in p.uv], "how": p.how,
                                  "samples": p.samples})
-        choice: RobotChoice = self._timed("alignment", table_point, place.window.frame, p.uv, view, place.detections,
-                                          target=report.index)
+        choice: RobotChoice = self._timed("alignment", self.table_point, place.window.frame, p.uv, view,
+                                          place.detections, target=report.index)
         if choice.table is None:
             return report.failed("alignment", f"I could not find that place on the table ({choice.reason})")
         report.choice = choice

@@ -11,6 +11,7 @@ which file and line.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -49,6 +50,30 @@ class Recording:
     def speech_span_s(self) -> tuple[float, float]:
         """Start of the first word and end of the last (s)."""
         return (self.words[0].start_s, self.words[-1].end_s) if self.words else (0.0, 0.0)
+
+
+def _rows(table: object, keep: np.ndarray) -> object:
+    """A copy of a table dataclass with only the rows ``keep`` of every per-row array or tuple field."""
+    n = keep.shape[0]
+    out = {}
+    for f in dataclasses.fields(table):  # type: ignore[arg-type]
+        v = getattr(table, f.name)
+        if isinstance(v, np.ndarray) and v.shape[:1] == (n,):
+            out[f.name] = v[keep]
+        elif isinstance(v, tuple) and len(v) == n:
+            out[f.name] = tuple(x for x, k in zip(v, keep) if k)
+    return dataclasses.replace(table, **out)  # type: ignore[type-var]
+
+
+def recording_until(rec: Recording, t_us: int) -> Recording:
+    """What of ``rec`` had arrived at ``t_us`` (us): the words ended by then (final), gaze rows, head poses and
+    calibration records up to it. A streaming source's view of a complete recording."""
+    words = [w for w in rec.words if w.end_s * 1e6 <= t_us]
+    gaze = _rows(rec.gaze, rec.gaze.t_us <= t_us)
+    trajectory = _rows(rec.trajectory, rec.trajectory.t_us <= t_us)
+    calibration = [c for c in rec.calibration if c.t_us <= t_us]
+    points = None if rec.points is None else _rows(rec.points, rec.gaze.t_us <= t_us)
+    return Recording(words, gaze, trajectory, calibration, rec.T_device_cpf, points)  # type: ignore[arg-type]
 
 
 def _find(folder: Path, names: tuple[str, ...]) -> Path:

@@ -36,6 +36,7 @@ from .free_spot import free_spot
 from .hand_profile import hand_drop
 from .hand_yaw import clear_yaw, wrist_turn
 from .pour_aim import landing_offset
+from .pour_side import pour_sign
 from .placement import place_xy
 from .segment import Segment, down_with_yaw, rot_axis, rot_z, yaw_of
 
@@ -196,9 +197,10 @@ def _pour(b: _Builder, state: PlanState, scene: Scene, target: Resolved, cfg: Sk
     """Pour the held cup onto the target.
 
     The tilt is ``pour_tilt`` about the horizontal radial axis r = (x, y, 0) / |(x, y)| of the target
-    (right-handed: the hand swings sideways and the wrist turns about an axis along the arm's reach, which
-    keeps the Panda's wrist joints mid-range at every azimuth). The TCP is placed so that the stream lands on
-    the target (:func:`~famhri_rt.skills.pour_aim.landing_offset`) at a height where the upright cup clears the
+    (the hand swings sideways and the wrist turns about an axis along the arm's reach, which keeps the
+    Panda's wrist joints mid-range at every azimuth): right-handed, unless a neighbour stands in the
+    swinging hand's way on that side and the other side is clearer (:func:`~.pour_side.pour_sign`). The
+    TCP is placed so that the stream lands on the target (:func:`~famhri_rt.skills.pour_aim.landing_offset`) at a height where the upright cup clears the
     target (``max(pour_lift, hang + margin)`` above its top) and the tilted hand and wrist clear the table by
     ``pour_table_clearance`` (:func:`~famhri_rt.skills.hand_profile.hand_drop`). Carry there at clearance,
     lower, tilt quickly to ``pour_start`` (before the liquid reaches the rim), then at ``pour_turn_speed`` to
@@ -210,18 +212,26 @@ def _pour(b: _Builder, state: PlanState, scene: Scene, target: Resolved, cfg: Sk
     t = np.asarray(state.objects[target.object_id].center)
     radial = np.array([t[0], t[1], 0.0]) / max(float(np.hypot(t[0], t[1])), 1e-9)
     upright, turn = b.turn_to(yaw_of(b.rot), (t[0], t[1]))
-    tilted = rot_axis(radial, cfg.pour_tilt) @ upright
     cup = scene.object(held)
     radius = min(cup.size[0], cup.size[1]) / 2.0 if cup is not None else 0.0
-    spot = t[:2] - landing_offset(tilted, geo.grasp_below_top, radius, cfg.pour_throw)
     z_clear = clearance_tcp_z(state, scene, geo, held)
-    z_pour = max(top_of(state, scene, target.object_id) + max(cfg.pour_lift, hang(scene, held, geo) + geo.margin),
-                 scene.table_height + hand_drop(tilted) + cfg.pour_table_clearance)
+
+    def pose_for(sign: float) -> tuple[np.ndarray, np.ndarray]:
+        tilted = rot_axis(radial, sign * cfg.pour_tilt) @ upright
+        spot = t[:2] - landing_offset(tilted, geo.grasp_below_top, radius, cfg.pour_throw)
+        z = max(top_of(state, scene, target.object_id) + max(cfg.pour_lift, hang(scene, held, geo) + geo.margin),
+                scene.table_height + hand_drop(tilted) + cfg.pour_table_clearance)
+        return np.array([spot[0], spot[1], z]), tilted
+
+    sign = pour_sign(pose_for, state, scene, {held} | _support_chain(state, target.object_id))
+    p_pour, tilted = pose_for(sign)
+    spot, z_pour = p_pour[:2], float(p_pour[2])
     ok = frozenset({held, LIQUID})
     b.travel((spot[0], spot[1]), z_clear, upright, held, ok, "carry", turn)
     if abs(z_pour - b.pos[2]) > 1e-4:
         b.move("pour-height", np.array([spot[0], spot[1], z_pour]), holding=held, contact_ok=ok, transit=True)
-    b.move("tilt", b.pos, rot_axis(radial, min(cfg.pour_start, cfg.pour_tilt)) @ upright, holding=held, contact_ok=ok)
+    b.move("tilt", b.pos, rot_axis(radial, sign * min(cfg.pour_start, cfg.pour_tilt)) @ upright, holding=held,
+           contact_ok=ok)
     b.move("pour-tilt", b.pos, tilted, turn_speed=cfg.pour_turn_speed, holding=held, contact_ok=ok)
     b.wait("pour", cfg.pour_hold, holding=held, contact_ok=ok)
     b.move("tilt-back", b.pos, upright, holding=held, contact_ok=ok)

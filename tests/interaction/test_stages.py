@@ -493,3 +493,41 @@ def test_a_safe_stop_during_execution_is_a_failure_in_words(agents, world: World
     assert out.failure.startswith("I stopped safely") and "FLT520" in out.failure
     assert "obstacle" in out.failure  # the fault's title, a sentence a user understands
     assert out.to_json()["faults"][0]["code"] == "FLT520"
+
+
+def test_a_streamed_interaction_resolves_targets_while_the_user_speaks_and_ends_as_the_batch_one(
+        agents, world: World, users: dict[str, Staged], detector: SimDetector, robot_view: RobotView) -> None:
+    """Data arrives word by word (each word final, gaze and head poses up to 0.2 s after it); the target said
+    before the last word is fused and aligned ahead, and the outcome is the one of the whole sentence at once."""
+    from famhri_rt.interaction.recording import recording_until
+    from famhri_rt.interaction.stream import InteractionStream
+
+    s = users["plain"]
+    batch, _, _ = _interaction(agents, world, robot_view, detector)
+    whole = batch.run(s.rec, s.frames)
+    streamed, _, _ = _interaction(agents, world, robot_view, detector)
+    stream = InteractionStream(streamed, s.frames, calibration_final=True)
+    stream.robot_frame(robot_view.frame)
+    started: list[int] = []
+    for w in s.rec.words[:-1]:
+        started += stream.update(recording_until(s.rec, int(round(w.end_s * 1e6)) + 200_000))
+    assert started[0] == 0  # "this" is settled before "plate" ends ("that" may be tried ahead as a pronoun)
+    assert {st.name for st in stream.ahead} >= {"robot_view", "robot_features", "command", "fusion", "alignment"}
+    out = stream.finish(s.rec)
+    assert out.failure is None, out.failure
+    assert out.referred == whole.referred == LOOKS
+    assert out.plan_outcome.plan == whole.plan_outcome.plan
+    assert stream.memo.hits == 2  # target 0's fusion and alignment came from the stream
+    assert "robot_view" not in {st.name for st in out.stages}  # the view was prepared when its frame arrived
+
+
+def test_a_partial_recording_holds_what_had_arrived(users: dict[str, Staged]) -> None:
+    from famhri_rt.interaction.recording import recording_until
+
+    rec = users["plain"].rec
+    t = int(round(rec.words[2].end_s * 1e6))
+    part = recording_until(rec, t)
+    assert [w.text for w in part.words] == [w.text for w in rec.words[:3]]
+    assert len(part.gaze) == int((rec.gaze.t_us <= t).sum()) and part.gaze.t_us[-1] <= t
+    assert part.trajectory.t_us[-1] <= t and len(part.trajectory) < len(rec.trajectory)
+    assert np.array_equal(part.gaze.yaw, rec.gaze.yaw[: len(part.gaze)])

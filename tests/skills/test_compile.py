@@ -27,17 +27,17 @@ SCENE = load_scene(ROOT / "examples" / "scene.json")
 CFG = SkillConfig()
 
 
-def _compile(steps: list[dict]) -> list[list]:  # type: ignore[type-arg]
-    plan = analyse(json.dumps({"steps": steps}), SCENE).plan
+def _compile(steps: list[dict], scene=SCENE) -> list[list]:  # type: ignore[type-arg]
+    plan = analyse(json.dumps({"steps": steps}), scene).plan
     assert plan is not None
-    state, pos, rot, out = initial_state(SCENE), np.array(SCENE.start_tcp), R_DOWN, []
+    state, pos, rot, out = initial_state(scene), np.array(scene.start_tcp), R_DOWN, []
     for i in range(len(plan.steps)):
-        segs = compile_step(plan, i, state, SCENE, pos, rot, CFG)
+        segs = compile_step(plan, i, state, scene, pos, rot, CFG)
         out.append(segs)
         for s in segs:
             if s.kind == "move":
                 pos, rot = s.position, s.rotation
-        state = advance(plan, i, state, SCENE, segs, CFG.geometry)
+        state = advance(plan, i, state, scene, segs, CFG.geometry)
     return out
 
 
@@ -107,6 +107,34 @@ def test_pour_tilts_about_the_radial_axis_and_aims_the_stream_at_the_target() ->
     assert land == pytest.approx(np.asarray(plate.position[:2]), abs=1e-9)
     assert full.position[2] >= plate.top_z + CFG.pour_lift
     assert full.position[2] - hand_drop(full.rotation) >= SCENE.table_height + CFG.pour_table_clearance - 1e-9
+
+
+def _tilt_axis(segs: list) -> np.ndarray:  # type: ignore[type-arg]
+    names = [s.name for s in segs]
+    full, back = segs[names.index("pour-tilt")], segs[names.index("tilt-back")]
+    rel = full.rotation @ back.rotation.T
+    axis = np.array([rel[2, 1] - rel[1, 2], rel[0, 2] - rel[2, 0], rel[1, 0] - rel[0, 1]])
+    return axis / np.linalg.norm(axis)
+
+
+def test_a_pour_tilts_the_other_way_when_a_neighbour_stands_in_the_swinging_wrists_way() -> None:
+    """S4 seed 1: fruit_2 put on plate_2, then a pour from cup_1. Tilted right-handed, the wrist would pass
+    7 mm from cup_2 (the executor stopped it there, FLT520); the other side leaves it over 6 cm clear."""
+    from famhri_rt.sim.executor_channels import SimChannels
+    from famhri_rt.sim.world import build_world
+    from famhri_rt.skills.pour_side import TIGHT_CLEARANCE_M, hand_clearance
+
+    scene = SimChannels(build_world("S4", 1)).latest()
+    steps = [{"action": "open_gripper"}, {"action": "pick", "target": "fruit_2"}, {"action": "close_gripper"},
+             {"action": "put", "target": "plate_2"}, {"action": "open_gripper"}, {"action": "pick", "target": "cup_1"},
+             {"action": "close_gripper"}, {"action": "pour", "target": "fruit_2"}]
+    pour = _compile(steps, scene)[7]
+    plate = scene.object("plate_2")  # where fruit_2 is at the pour
+    radial = np.array([plate.position[0], plate.position[1], 0.0]) / np.hypot(*plate.position[:2])
+    full = next(s for s in pour if s.name == "pour-tilt")
+    assert _tilt_axis(pour) == pytest.approx(-radial, abs=0.02)
+    state = initial_state(scene)
+    assert hand_clearance(full.position, full.rotation, state, scene, ("cup_1", "fruit_2", "plate_2")) > TIGHT_CLEARANCE_M
 
 
 def test_swap_uses_a_free_spot_and_exchanges_the_places() -> None:
