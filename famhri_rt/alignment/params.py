@@ -74,11 +74,15 @@ class MatchPass:
         return min(self.human_scale, self.human_max_side / rect_side)
 
 
-#: Cheap first pass, then a denser one when no plane was trusted.
+#: Cheap first pass, then a denser one when no plane was trusted. The first
+#: pass's human window is matched at scale 0.5 (SIFT's doubling brings it back
+#: to the glasses' own resolution: a quarter of the pixels of scale 1.0, a
+#: third of the keypoints); the second pass's window is resampled to at most
+#: 600 px. Both kept every angle's rate of ``bench_alignment.py`` (issue 13).
 DEFAULT_PASSES: tuple[MatchPass, ...] = (
-    MatchPass(robot_scale=0.5, human_scale=1.0, human_min_half=160.0, tilts=(1.0, 0.5, 0.3)),
+    MatchPass(robot_scale=0.5, human_scale=0.5, human_min_half=160.0, tilts=(1.0, 0.5, 0.3)),
     MatchPass(robot_scale=0.7, human_scale=1.0, human_min_half=250.0, tilts=(1.0, 0.5, 0.3), dense=True,
-              robot_grow=8.0, robot_min_half=300.0),
+              robot_grow=8.0, robot_min_half=300.0, human_max_side=600.0),
 )
 
 
@@ -88,7 +92,7 @@ class AlignmentParams:
 
     passes: tuple[MatchPass, ...] = DEFAULT_PASSES
     human_grow: float = 5.0
-    early_exit_local_inliers: int = 30
+    early_exit_local_inliers: int = 15
     exclude_margin: float = 0.1
     ransac_threshold: float = 4.0
     ransac_iters: int = 5000

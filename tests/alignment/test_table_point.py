@@ -114,3 +114,16 @@ def test_the_result_is_json_ready(views: Views) -> None:
     d = map_table_point(views.human_rgb[45.0], views.robot_rgb, tuple(uh), robot_feats=views.robot_feats).to_dict()
     back = json.loads(json.dumps(d))
     assert len(back["robot_uv"]) == 2 and np.shape(back["H"]) == (3, 3) and back["weak"] is False
+
+
+def test_a_prepared_robot_view_gives_the_same_point(views: Views) -> None:
+    from famhri_rt.alignment import prepare_robot_view
+
+    uh, ur = views.points[135.0]
+    view = prepare_robot_view(views.robot_rgb, eager=False)
+    warm = map_table_point(views.human_rgb[135.0], views.robot_rgb, tuple(uh), robot_feats=views.robot_feats)
+    fast = map_table_point(views.human_rgb[135.0], view, tuple(uh))
+    assert not fast.weak and fast.robot_uv is not None and warm.robot_uv is not None
+    # the same keypoints in another order: FLANN's trees differ a little, the point does not
+    assert np.hypot(*np.subtract(fast.robot_uv, warm.robot_uv)) < 0.5
+    assert np.hypot(fast.robot_uv[0] - ur[0], fast.robot_uv[1] - ur[1]) < TOLERANCE_PX
