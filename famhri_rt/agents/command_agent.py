@@ -16,7 +16,7 @@ from famhri_rt.gaze.words import Word
 
 from .backend import AgentRequest, Backend
 from .command_answer import Grounder, read_analysis
-from .command_input import MAX_WORDS
+from .command_input import MAX_WORDS, is_text
 from .contracts import CallRecord, CommandOutcome, CommandRequest, SpokenWord
 
 #: Calls to the backend for one command, the first included (as for the planning agent).
@@ -43,9 +43,11 @@ class CommandAgent:
         previous: str | None = None
         error = "no call was made"
         categories = request.scene_categories()
-        if not request.words or len(request.words) > MAX_WORDS:  # nothing to read, or no spoken command
-            n = len(request.words)
-            error = "the command has no words" if not n else f"the command has {n} words; at most {MAX_WORDS} are read"
+        n = len(request.words)
+        bad = next((k for k, w in enumerate(request.words) if not is_text(w.word)), None)
+        if not n or n > MAX_WORDS or bad is not None:  # nothing to read, no spoken command, or not text
+            error = ("the command has no words" if not n else f"the command has {n} words; at most {MAX_WORDS} are read"
+                     if n > MAX_WORDS else f"word {bad} is not valid Unicode text (a lone surrogate)")
             return CommandOutcome(analysis=None, attempts=0, error=error, latency_ms=(time.perf_counter() - t0) * 1e3)
         for attempt in range(1, self.max_calls + 1):
             answer = self.backend.answer(AgentRequest("command", request, attempt, feedback, previous))

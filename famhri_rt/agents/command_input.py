@@ -34,6 +34,15 @@ class CommandInputError(AgentError, ValueError):
         super().__init__(f"line {line}: {where + ': ' if where else ''}{message}")
 
 
+def is_text(s: str) -> bool:
+    """True when ``s`` is encodable as UTF-8 (JSON escapes can make lone surrogates, which no tokenizer takes)."""
+    try:
+        s.encode("utf-8")
+    except UnicodeEncodeError:
+        return False
+    return True
+
+
 def _short(value: Any, limit: int = 40) -> str:
     text = repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
@@ -48,6 +57,8 @@ def _word(line: int, k: int, w: Any) -> SpokenWord:
         raise CommandInputError(line, f"unknown field {_short(extra[0])}", where)
     if not isinstance(w.get("word"), str):
         raise CommandInputError(line, "expected a string", f"{where}.word")
+    if not is_text(w["word"]):
+        raise CommandInputError(line, "not valid Unicode text (a lone surrogate such as \\ud800)", f"{where}.word")
     times = []
     for key in ("start", "end"):
         t = w.get(key)
@@ -90,6 +101,8 @@ def read_command_line(raw: bytes | str, line: int) -> list[SpokenWord]:
     text = data.get("text")
     if not isinstance(text, str) or not text.strip():
         raise CommandInputError(line, "needs 'words' or a non-empty 'text'")
+    if not is_text(text):
+        raise CommandInputError(line, "not valid Unicode text (a lone surrogate such as \\ud800)", "text")
     out = words_from_text(text)
     if len(out) > MAX_WORDS:
         raise CommandInputError(line, f"{len(out)} words; at most {MAX_WORDS}", "text")

@@ -54,6 +54,10 @@ def _word(path: str, line: int | None, raw: str, start: float, end: float, conf:
         raise GazeFormatError(path, line, f"{where}word {raw!r}: times must be finite")
     if end < start:
         raise GazeFormatError(path, line, f"{where}word {raw!r} ends ({end}) before it starts ({start})")
+    try:
+        raw.encode("utf-8")
+    except UnicodeEncodeError:  # a JSON escape such as "\ud800": no text, and no tokenizer takes it
+        raise GazeFormatError(path, line, f"{where}word {raw!r} is not valid Unicode text") from None
     return Word(text=clean_word(raw), start_s=start, end_s=end, confidence=conf, raw=raw)
 
 

@@ -137,3 +137,14 @@ def test_a_lone_surrogate_key_prints_as_utf8() -> None:
     result = analyse('[{"action": "open_gripper", "\\udfff": 1}]')
     text = to_text(result.diagnostics, "plan.json")
     assert "\\udfff" in text and text.encode("utf-8")
+
+
+def test_lone_surrogates_in_words_are_refused_where_they_are(tmp_path) -> None:
+    with pytest.raises(CommandInputError, match=r"line 2: words\[0\].word: not valid Unicode"):
+        read_command_line(b'{"words": [{"word": "\\ud800", "start": 0.1, "end": 0.2}]}', 2)
+    with pytest.raises(CommandInputError, match=r"line 2: text: not valid Unicode"):
+        read_command_line(b'{"text": "pick \\udfff up"}', 2)
+    f = tmp_path / "w.json"
+    f.write_text('[{"words": [{"word": "\\ud800", "start": 0.1, "end": 0.2}]}]')
+    with pytest.raises(GazeFormatError, match="segment 0, word 0: word '\\\\ud800' is not valid Unicode"):
+        read_words(f)
