@@ -8,8 +8,11 @@ or calibration is used.
    image; disjoint windows covering squares around every candidate in the
    robot image.
 2. Passes (:class:`.params.MatchPass`), cheap first: robot-view features of the
-   windows, then human-view features at each simulated tilt (:mod:`.features`)
-   matched to them (:mod:`.backend`: ratio test, mutual check).
+   windows (looked up in the :class:`.robot_view.PreparedRobotView` built when
+   the frame arrived, or computed here for a plain robot image), then
+   human-view features at each simulated tilt (:mod:`.features`) matched to
+   them (:mod:`.backend`: ratio test, mutual check; the robot set's kd-trees
+   built once per pass).
 3. Table plane (:mod:`.plane`): a homography per tilt from the off-object
    matches; the best by (trusted, local inliers, inliers) is kept. A pass ends
    early once a trusted plane has ``early_exit_local_inliers`` local inliers;
