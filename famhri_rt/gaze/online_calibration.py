@@ -36,6 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 from famhri_rt.dsl import json_limits
 
 from . import pinhole
+from .csv_table import INT64_MAX, INT64_MIN
 from .camera import ARIA_RGB_BINNED, ARIA_RGB_FULL, CameraCalibration, aria_rgb_to_binned, rescale
 from .errors import CalibrationError, GazeFormatError
 
@@ -89,8 +90,10 @@ def _record(path: str, line: int, obj: object) -> CalibrationRecord:
     if not isinstance(obj, dict):
         raise GazeFormatError(path, line, "expected a JSON object per line")
     t = obj.get("tracking_timestamp_us")
-    if not isinstance(t, (int, float)) or isinstance(t, bool) or not math.isfinite(t):
+    if not isinstance(t, (int, float)) or isinstance(t, bool) or (isinstance(t, float) and not math.isfinite(t)):
         raise GazeFormatError(path, line, "missing or non-numeric 'tracking_timestamp_us'")
+    if not INT64_MIN <= t <= INT64_MAX:  # compared exactly: an int of 400 digits is not converted to float
+        raise GazeFormatError(path, line, "'tracking_timestamp_us' is outside the 64-bit integer range")
     cams = obj.get("CameraCalibrations")
     if not isinstance(cams, list):
         raise GazeFormatError(path, line, "missing 'CameraCalibrations' list")

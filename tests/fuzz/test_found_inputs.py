@@ -148,3 +148,11 @@ def test_lone_surrogates_in_words_are_refused_where_they_are(tmp_path) -> None:
     f.write_text('[{"words": [{"word": "\\ud800", "start": 0.1, "end": 0.2}]}]')
     with pytest.raises(GazeFormatError, match="segment 0, word 0: word '\\\\ud800' is not valid Unicode"):
         read_words(f)
+
+
+@pytest.mark.parametrize("t", ["9" * 400, "99999999999999999999"])
+def test_calibration_time_beyond_int64_names_the_line(tmp_path, t: str) -> None:
+    f = tmp_path / "online_calibration.jsonl"
+    f.write_text(corpus.CALIBRATION.replace('"tracking_timestamp_us": 2000', f'"tracking_timestamp_us": {t}'))
+    with pytest.raises(GazeFormatError, match=r":2: 'tracking_timestamp_us' is outside the 64-bit integer range"):
+        read_online_calibration(f)
