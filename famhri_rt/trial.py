@@ -144,8 +144,23 @@ def run_trial(spec: TrialSpec, agents: Agents, out_dir: str | Path | None = None
     return result
 
 
-def _attempt(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
-             user_seed: int, folder: Path) -> tuple[InteractionOutcome, Any, Any, Any, Any]:
+@dataclass
+class Staged:
+    """One attempt's parts: the synthetic user, its recording read back, frames, detector, answers, arm, pipeline."""
+
+    user: Any
+    rec: Any
+    frames: Any
+    detector: Any
+    confirmer: Any
+    cell: ExecutorCell
+    interaction: Interaction
+
+
+def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
+          user_seed: int, folder: Path) -> Staged:
+    """The synthetic user speaks and looks (its recording written to ``folder`` and read back), and the pipeline
+    is put together over the world: glasses frames, ground-truth detector, truthful answers, the executor."""
     from famhri_rt.sim.backend import MujocoPanda
     from famhri_rt.sim.user.confirmer import SimConfirmer
     from famhri_rt.sim.user.detector import SimDetector
@@ -161,7 +176,13 @@ def _attempt(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, 
     cell = ExecutorCell(MujocoPanda(world), channels, frame=frames.robot_frame)
     agents.backend.clear()
     interaction = Interaction(agents.command, agents.planning, cell, detector, confirmer, execute=spec.execute)
-    return interaction.run(rec, frames), user, rec, frames, detector
+    return Staged(user, rec, frames, detector, confirmer, cell, interaction)
+
+
+def _attempt(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
+             user_seed: int, folder: Path) -> tuple[InteractionOutcome, Any, Any, Any, Any]:
+    s = stage(world, channels, spec, spans, options, agents, user_seed, folder)
+    return s.interaction.run(s.rec, s.frames), s.user, s.rec, s.frames, s.detector
 
 
 def _judge(spec: TrialSpec, outcome: InteractionOutcome, judge: Any, world: Any) -> TrialResult:

@@ -70,24 +70,26 @@ def _interior_pixel(mask: np.ndarray) -> tuple[float, float]:
 
 def detect(world: World, segmentation: np.ndarray, category: str | None = None,
            min_pixels: int = MIN_PIXELS) -> list[Detection]:
-    """Visible instances (of ``category``, or all) in a segmentation image, in id order."""
+    """Visible instances (of ``category``, or all) in a segmentation image, in id order.
+
+    One pass counts every object's pixels (``bincount`` of the pixel owners); each instance's box comes from
+    the rows and columns its mask touches, and its interior pixel from the distance transform of the mask
+    cropped to that box (the crop's zero border stands for everything outside it)."""
     owner = np.where(segmentation >= 0, world.geom_object[np.maximum(segmentation, 0)], -1)
+    counts = np.bincount(owner.ravel() + 1, minlength=len(world.object_ids) + 1)[1:]
     found = []
-    for index in np.unique(owner):
-        if index < 0:
-            continue
+    for index in np.flatnonzero(counts >= max(min_pixels, 1)):
         oid = world.object_ids[int(index)]
         kind = world.objects[oid].kind
         if category is not None and kind.category != category:
             continue
         mask = owner == index
-        n = int(mask.sum())
-        if n < min_pixels:
-            continue
-        rows, cols = np.nonzero(mask)
-        box = (float(cols.min()), float(rows.min()), float(cols.max() + 1), float(rows.max() + 1))
-        found.append(Detection(oid, kind.category, box, _interior_pixel(mask), mask, n))
-    return sorted(found, key=lambda det: world.object_ids.index(det.id))
+        rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+        r0, r1, c0, c1 = int(rows[0]), int(rows[-1]) + 1, int(cols[0]), int(cols[-1]) + 1
+        u, v = _interior_pixel(mask[r0:r1, c0:c1])
+        found.append(Detection(oid, kind.category, (float(c0), float(r0), float(c1), float(r1)), (u + c0, v + r0),
+                               mask, int(counts[index])))
+    return found
 
 
 def detect_in_frame(world: World, frame: Frame, category: str | None = None) -> list[Detection]:

@@ -53,7 +53,7 @@ from famhri_rt.dsl.primitives import CloseGripper, Pick, Plan
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import ObjectPose, PlanState, initial_state
 from famhri_rt.collision.swept import SweptChecker
-from famhri_rt.kinematics.ik import PandaIK
+from famhri_rt.ik.pose_ik import FastPoseIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.kinematics.so3 import log3
 from famhri_rt.robot import GripperCommand, JointCommand, RobotBackend
@@ -124,7 +124,7 @@ class Executor:
         self.robot, self.perception, self.contact_sensor, self.probe = robot, perception, contacts, probe
         self.cfg = config or ExecutorConfig()
         self.kin = kinematics or PandaKinematics()
-        self.checker = SegmentChecker(PandaIK(), SweptChecker(self.kin))
+        self.checker = SegmentChecker(FastPoseIK(), SweptChecker(self.kin))  # Newton first, IPOPT as fallback
         self.inject = LoopInjection()  # fault injection at chosen ticks (tests, the fault campaign)
         self.on_tick: list[Callable[[int], None]] = []  # called after each tick (fault injection, viewers)
         self.unplanned_contact: tuple[str, str] | None = None  # what touched, for the fault report

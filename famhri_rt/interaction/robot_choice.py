@@ -2,8 +2,8 @@
 
 - An object: multi-view alignment (:func:`famhri_rt.alignment.align`) of its
   human-view box and mask against the robot-view detections of its category
-  (all detections for ``stuff``), with the robot frame's features computed
-  once per frame (:func:`famhri_rt.alignment.robot_features`).
+  (all detections for ``stuff``), against the robot frame prepared once per
+  frame (:func:`famhri_rt.alignment.prepare_robot_view`).
 - A place: the fused gaze point ``uv`` (the recency-weighted geometric median of the window's gaze pixels)
   goes through a table-plane homography fitted around it
   (:func:`famhri_rt.alignment.map_table_point`) to a robot pixel, and through the
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from famhri_rt.agents.contracts import STUFF
-from famhri_rt.alignment import Candidate, RobotFeatures, Target, align, map_table_point, robot_features
+from famhri_rt.alignment import Candidate, PreparedRobotView, Target, align, map_table_point, prepare_robot_view
 from famhri_rt.dsl.scene import Scene
 
 from .interfaces import Detection, Frame
@@ -51,13 +51,14 @@ class RobotView:
 
     def __init__(self, frame: Frame, detections: list[Detection], scene: Scene) -> None:
         self.frame, self.detections, self.scene = frame, detections, scene
-        self._features: RobotFeatures | None = None
+        self._prepared: PreparedRobotView | None = None
 
-    def features(self) -> RobotFeatures:
-        """Robot-frame features, computed on first use."""
-        if self._features is None:
-            self._features = robot_features(self.frame.rgb)
-        return self._features
+    def features(self) -> PreparedRobotView:
+        """The robot frame prepared for alignment (its features, every pass), built on first use: a stream builds
+        it when the frame arrives (:func:`famhri_rt.alignment.prepare_robot_view`)."""
+        if self._prepared is None:
+            self._prepared = prepare_robot_view(self.frame.rgb)
+        return self._prepared
 
     def of_category(self, category: str) -> list[Detection]:
         """Robot-view detections of ``category`` that are objects of the scene (all for ``stuff``)."""
@@ -70,7 +71,7 @@ def align_object(human: Frame, target: Detection, category: str, view: RobotView
     cands = [Candidate(d.id, d.box, d.mask) for d in view.of_category(category)]
     if not cands:
         return RobotChoice(weak=True, reason=f"the robot camera sees no {category}")
-    result = align(human.rgb, view.frame.rgb, Target(target.box, target.mask), cands, robot_feats=view.features())
+    result = align(human.rgb, view.features(), Target(target.box, target.mask), cands)
     if result.object_id is None:
         return RobotChoice(weak=True, reason=result.reason or "no alignment")
     return RobotChoice(object_id=result.object_id, weak=result.weak, reason=result.reason,
@@ -87,8 +88,8 @@ def table_point(human: Frame, uv: np.ndarray, view: RobotView, human_objects: Se
     if camera is None:
         return RobotChoice(weak=True, reason="the scene has no robot camera calibration")
     # gaze pixels have their centres at integers, the alignment's pixel edges at integers: + 0.5
-    mapped = map_table_point(human.rgb, view.frame.rgb, (float(uv[0]) + 0.5, float(uv[1]) + 0.5),
-                             robot_feats=view.features(), human_exclude=[d.box for d in human_objects],
+    mapped = map_table_point(human.rgb, view.features(), (float(uv[0]) + 0.5, float(uv[1]) + 0.5),
+                             human_exclude=[d.box for d in human_objects],
                              robot_exclude=[d.box for d in view.detections])
     if mapped.weak or mapped.robot_uv is None:
         return RobotChoice(weak=True, reason=f"the table around the gaze point could not be matched: {mapped.reason}")

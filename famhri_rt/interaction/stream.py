@@ -23,6 +23,9 @@ An :class:`InteractionStream` wraps one :class:`~.pipeline.Interaction`:
    analysis, targets that changed or whose window ended with the sentence,
    plural entries, re-resolutions after a "no", planning.
 
+:func:`feed` plays a complete recording (a real one, an episode's, or the
+synthetic user's) into a stream at its own timestamps on the wall clock.
+
 The work done ahead is timed as stages in :attr:`InteractionStream.ahead`
 (wall clock, ms); it is not part of the processing from the last word to the
 first motion, which :meth:`finish` alone spends.
@@ -32,6 +35,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -45,10 +49,10 @@ from .interfaces import Frame, FrameSource
 from .memo import Memo
 from .outcome import InteractionOutcome, Stage
 from .pipeline import Interaction, table_key
-from .recording import Recording
+from .recording import Recording, recording_until
 from .robot_choice import RobotView
 
-__all__ = ["InteractionStream"]
+__all__ = ["Fed", "InteractionStream", "feed"]
 
 
 class InteractionStream:
@@ -146,3 +150,44 @@ class InteractionStream:
     def finish(self, rec: Recording) -> InteractionOutcome:
         """The last word is final: run the interaction on ``rec`` with what was prepared."""
         return self.interaction.run(rec, self.frames, view=self.view, memo=self.memo)
+
+
+@dataclass
+class Fed:
+    """A fed interaction's outcome, and when its last word was final (``perf_counter`` s)."""
+
+    outcome: InteractionOutcome
+    last_word_s: float
+
+
+def arrivals(rec: Recording) -> list[int]:
+    """The times (us) at which something arrives before the last word is final: each word's end, each gaze row."""
+    last = int(round(rec.words[-1].end_s * 1e6))
+    times = {int(round(w.end_s * 1e6)) for w in rec.words[:-1]} | {int(t) for t in rec.gaze.t_us if t < last}
+    return sorted(t for t in times if t < last)
+
+
+def feed(stream: InteractionStream, rec: Recording, speed: float = 1.0) -> Fed:
+    """Play ``rec`` into ``stream``: at each arrival (:func:`arrivals`) what had arrived by then
+    (:func:`~.recording.recording_until`), paced so that recording time ``t`` comes at wall time
+    ``t0 + (t - t_first) / speed`` (``speed=0``: no waiting); then :meth:`InteractionStream.finish` at the
+    last word's end, on what had arrived by then."""
+    if not rec.words:
+        raise ValueError("a recording without words has nothing to stream")
+    times = arrivals(rec)
+    last = int(round(rec.words[-1].end_s * 1e6))
+    first = times[0] if times else last
+    wall0 = time.perf_counter()
+
+    def wait(t: int) -> None:
+        if speed > 0:
+            delay = wall0 + (t - first) / 1e6 / speed - time.perf_counter()
+            if delay > 0:
+                time.sleep(delay)
+
+    for t in times:
+        wait(t)
+        stream.update(recording_until(rec, t))
+    wait(last)
+    t_last = time.perf_counter()
+    return Fed(stream.finish(recording_until(rec, last)), t_last)
