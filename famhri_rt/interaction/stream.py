@@ -83,8 +83,8 @@ class InteractionStream:
         self.view = view
         return view
 
-    def settled(self, rec: Recording, first: int, last: int) -> bool:
-        """Whether the window of words ``[first, last]`` can no longer change (see the module docstring)."""
+    def settled(self, rec: Recording, last: int) -> bool:
+        """Whether a window ending with word ``last`` can no longer change (see the module docstring)."""
         end_us = int(round(rec.words[last].end_s * 1e6))
         if len(rec.gaze) == 0 or len(rec.trajectory) == 0 or not rec.calibration:
             return False
@@ -111,7 +111,7 @@ class InteractionStream:
             t = analysis.targets[i]
             first, last = mention_words(rec.words, t.index, t.start, t.end)
             key = (t.kind, first, last, t.category)
-            if key in self._done or not self.settled(rec, first, last):
+            if key in self._done or not self.settled(rec, last):
                 continue
             self._done.add(key)
             started.append(i)
