@@ -22,6 +22,7 @@ pipeline together, for ``famhri interact``, ``famhri eval`` and the tests.
 from __future__ import annotations
 
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -158,9 +159,13 @@ class Staged:
 
 
 def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
-          user_seed: int, folder: Path) -> Staged:
+          user_seed: int, folder: Path, cell: Callable[[Any], Any] | None = None,
+          confirmer: Any = None) -> Staged:
     """The synthetic user speaks and looks (its recording written to ``folder`` and read back), and the pipeline
-    is put together over the world: glasses frames, ground-truth detector, truthful answers, the executor."""
+    is put together over the world: glasses frames, ground-truth detector, truthful answers, the executor.
+
+    ``cell(frames)`` builds the robot side instead of an :class:`ExecutorCell` over the world (the daemon's arm
+    runs in its own process); ``confirmer`` answers instead of the synthetic user (the daemon's API)."""
     from famhri_rt.sim.backend import MujocoPanda
     from famhri_rt.sim.user.confirmer import SimConfirmer
     from famhri_rt.sim.user.detector import SimDetector
@@ -172,11 +177,12 @@ def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int
     rec = load_recording(folder)
     frames = SimFrameSource(world, rec.trajectory, user.camera)
     detector = SimDetector(world)
-    confirmer = SimConfirmer(spec.looks, hover=lambda: world.tcp_pose()[0])
-    cell = ExecutorCell(MujocoPanda(world), channels, frame=frames.robot_frame)
+    if confirmer is None:
+        confirmer = SimConfirmer(spec.looks, hover=lambda: world.tcp_pose()[0])
+    robot = cell(frames) if cell is not None else ExecutorCell(MujocoPanda(world), channels, frame=frames.robot_frame)
     agents.backend.clear()
-    interaction = Interaction(agents.command, agents.planning, cell, detector, confirmer, execute=spec.execute)
-    return Staged(user, rec, frames, detector, confirmer, cell, interaction)
+    interaction = Interaction(agents.command, agents.planning, robot, detector, confirmer, execute=spec.execute)
+    return Staged(user, rec, frames, detector, confirmer, robot, interaction)
 
 
 def _attempt(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
