@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import tempfile
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -130,18 +130,19 @@ def run_trial(spec: TrialSpec, agents: Agents, out_dir: str | Path | None = None
     judge = Judge(world)
     options = spec.options or UserOptions()
     with tempfile.TemporaryDirectory(prefix="famhri-user-") as tmp:
-        outcome, user, rec, frames, detector = _attempt(world, channels, spec, spans, options, agents, spec.user_seed,
-                                                        Path(tmp) / "try1")
+        outcome, s = _attempt(world, channels, spec, spans, options, agents, spec.user_seed, Path(tmp) / "try1")
         repeated = False
         if outcome.failure_stage in ("confirm", "fusion") and outcome.confirmations:  # C4: say it again, once
             repeated = True
-            outcome, user, rec, frames, detector = _attempt(world, channels, spec, spans, options, agents,
-                                                            spec.user_seed + REPEAT_SEED, Path(tmp) / "try2")
+            s.frames.close()
+            outcome, s = _attempt(world, channels, spec, spans, options, agents, spec.user_seed + REPEAT_SEED,
+                                  Path(tmp) / "try2")
         result = _judge(spec, outcome, judge, world)
         result.repeated = repeated
         if out_dir is not None:
-            result.episode = _write_episode(result, out_dir, rec, frames, detector, agents, Path(tmp))
-        frames.close()
+            result.episode = _write_episode(result, out_dir, s.rec, s.frames, s.detector, agents, Path(tmp),
+                                            sim_state=s.sim_state)
+        s.frames.close()
     return result
 
 
@@ -156,6 +157,7 @@ class Staged:
     confirmer: Any
     cell: ExecutorCell
     interaction: Interaction
+    sim_state: dict[str, Any] | None = None  # the world's MuJoCo state before the user spoke (famhri_rt.sim_state)
 
 
 def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
@@ -165,13 +167,17 @@ def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int
     is put together over the world: glasses frames, ground-truth detector, truthful answers, the executor.
 
     ``cell(frames)`` builds the robot side instead of an :class:`ExecutorCell` over the world (the daemon's arm
-    runs in its own process); ``confirmer`` answers instead of the synthetic user (the daemon's API)."""
+    runs in its own process); ``confirmer`` answers instead of the synthetic user (the daemon's API).
+    ``Staged.sim_state`` is the world's state at the start of the attempt, before the user speaks (the episode's
+    ``extra/sim_state.json``, from which ``famhri replay`` starts)."""
+    from famhri_rt import sim_state
     from famhri_rt.sim.backend import MujocoPanda
     from famhri_rt.sim.user.confirmer import SimConfirmer
     from famhri_rt.sim.user.detector import SimDetector
     from famhri_rt.sim.user.frames import SimFrameSource
     from famhri_rt.sim.user.user import make_user, write_recording
 
+    start = sim_state.capture(world.model, world.data)
     user = make_user(world, spec.say, spec.looks, spans, options, seed=user_seed)
     write_recording(user, folder)
     rec = load_recording(folder)
@@ -182,13 +188,13 @@ def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int
     robot = cell(frames) if cell is not None else ExecutorCell(MujocoPanda(world), channels, frame=frames.robot_frame)
     agents.backend.clear()
     interaction = Interaction(agents.command, agents.planning, robot, detector, confirmer, execute=spec.execute)
-    return Staged(user, rec, frames, detector, confirmer, robot, interaction)
+    return Staged(user, rec, frames, detector, confirmer, robot, interaction, start)
 
 
 def _attempt(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
-             user_seed: int, folder: Path) -> tuple[InteractionOutcome, Any, Any, Any, Any]:
+             user_seed: int, folder: Path) -> tuple[InteractionOutcome, Staged]:
     s = stage(world, channels, spec, spans, options, agents, user_seed, folder)
-    return s.interaction.run(s.rec, s.frames), s.user, s.rec, s.frames, s.detector
+    return s.interaction.run(s.rec, s.frames), s
 
 
 def _judge(spec: TrialSpec, outcome: InteractionOutcome, judge: Any, world: Any) -> TrialResult:
@@ -227,7 +233,9 @@ def _same_looks(referred: list[Any], looks: list[Any], tol_m: float = 0.05) -> b
 
 
 def _write_episode(result: TrialResult, out_dir: str | Path, rec: Any, frames: Any, detector: Any, agents: Agents,
-                   tmp: Path) -> Path:
+                   tmp: Path, sim_state: dict[str, Any] | None = None) -> Path:
+    """The episode of ``result`` under ``out_dir`` (format: :mod:`famhri_rt.interaction.episode`); ``sim_state``
+    (:attr:`Staged.sim_state` of the attempt whose inputs are stored) goes to ``extra/sim_state.json``."""
     spec, outcome = result.spec, result.outcome
     name = f"{spec.scenario}_seed{spec.seed}_user{spec.user_seed}"
     ep = EpisodeWriter(out_dir, name)
@@ -237,7 +245,12 @@ def _write_episode(result: TrialResult, out_dir: str | Path, rec: Any, frames: A
     ep.json("extra/user.json", {"user_file": (folder / "user.json").read_text(encoding="utf-8"),
                                 "scenario": spec.scenario, "seed": spec.seed, "say": spec.say,
                                 "looks": [lk if isinstance(lk, str) else list(lk) for lk in spec.looks],
-                                "expect": [e.describe() for e in spec.expect] if spec.expect else None})
+                                "expect": [e.describe() for e in spec.expect] if spec.expect else None,
+                                "expect_effects": [asdict(e) for e in spec.expect] if spec.expect else None,
+                                "user_seed": spec.user_seed + (REPEAT_SEED if result.repeated else 0),
+                                "execute": spec.execute})
+    if sim_state is not None:
+        ep.json("extra/sim_state.json", sim_state, indent=None)
     detections: dict[str, Any] = {}
     for t in outcome.targets:
         ep.json(f"gaze/target_{t.index}.json", t.windows)

@@ -13,20 +13,32 @@ Layout of an episode folder (every path relative to it):
 ``agents.jsonl``            the agents' requests and answers, in the replay backend's format
 ``plan.json``               the plan, its attempts and the verifier's diagnostics
 ``outcome.json``            stages and times, targets, confirmations, execution report, failure
-``extra/``                  what the caller adds (the simulation: the user's command, looks,
-                            options, scenario, seed, starting state)
+``extra/``                  what the caller adds; the simulation: ``extra/user.json`` (the
+                            command, looks, expectations, scenario, seed, user seed and the
+                            synthetic user's file) and ``extra/sim_state.json`` (the MuJoCo
+                            state at the start of the attempt, :mod:`famhri_rt.sim_state`)
 ==========================  ===============================================================
 
-No face or pupil image is written. The folder is filled under a temporary
-name (``.<name>.partial``) and renamed when complete, so a crash never
-leaves a folder that looks complete: an episode is complete exactly when its
-``manifest.json`` exists.
+The confirmations' answers as given are in ``outcome.json`` (``confirmations``,
+in the order asked: object, question, answer ``true``/``false``/``null``).
+
+No face or pupil image is written.
+
+Crash safety: the folder is filled under a temporary name
+(``.<name>.partial``); :meth:`EpisodeWriter.close` writes ``manifest.json``
+last, ``fsync``\ s every file and the folder, renames the folder to
+``<name>`` and ``fsync``\ s the parent, so after ``close`` returns the episode
+survives a power cut, and before it no folder looks complete: an episode is
+complete exactly when its name has no ``.partial`` and its ``manifest.json``
+exists. :func:`list_episodes` lists only those; :func:`clean_partials`
+removes what a killed writer left.
 """
 
 from __future__ import annotations
 
 import csv
 import json
+import os
 import shutil
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -42,9 +54,28 @@ from .interfaces import Detection, Frame
 FORMAT = "famhri-episode/1"
 
 
-def _json(path: Path, value: Any) -> None:
+#: Suffix of a folder being written.
+PARTIAL = ".partial"
+
+
+def _json(path: Path, value: Any, indent: int | None = 1) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(value, indent=1, default=str), encoding="utf-8")
+    path.write_text(json.dumps(value, indent=indent, default=str), encoding="utf-8")
+
+
+def _fsync(path: Path) -> None:
+    """Flush ``path`` (a file or a folder) to disk; folders where the OS cannot open them are skipped."""
+    flags = os.O_RDONLY | (getattr(os, "O_DIRECTORY", 0) if path.is_dir() else 0)
+    try:
+        fd = os.open(path, flags)
+    except OSError:
+        if path.is_dir():  # e.g. Windows cannot open a folder
+            return
+        raise
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
 
 
 def _png(path: Path, rgb: np.ndarray) -> None:
@@ -72,8 +103,10 @@ class EpisodeWriter:
     """Collects one episode under ``root/.<name>.partial`` and publishes it as ``root/<name>`` on :meth:`close`."""
 
     def __init__(self, root: str | Path, name: str) -> None:
+        if not name or name.startswith(".") or "/" in name or "\\" in name:
+            raise ValueError(f"episode name {name!r}: a plain folder name, not starting with '.'")
         self.final = Path(root) / name
-        self.dir = Path(root) / f".{name}.partial"
+        self.dir = Path(root) / f".{name}{PARTIAL}"
         if self.dir.exists():
             shutil.rmtree(self.dir)
         self.dir.mkdir(parents=True)
@@ -106,9 +139,9 @@ class EpisodeWriter:
         """Any RGB image as PNG."""
         _png(self._add(rel), rgb)
 
-    def json(self, rel: str, value: Any) -> None:
-        """Any JSON document."""
-        _json(self._add(rel), value)
+    def json(self, rel: str, value: Any, indent: int | None = 1) -> None:
+        """Any JSON document (``indent=None``: one line, for long arrays)."""
+        _json(self._add(rel), value, indent)
 
     def jsonl(self, rel: str, lines: Iterable[Mapping[str, Any]]) -> None:
         """One JSON object per line."""
@@ -117,18 +150,23 @@ class EpisodeWriter:
         p.write_text("".join(json.dumps(x, ensure_ascii=False, default=str) + "\n" for x in lines), encoding="utf-8")
 
     def close(self, summary: Mapping[str, Any]) -> Path:
-        """Write ``manifest.json`` last and publish the folder (replacing an older episode of that name)."""
+        """Write ``manifest.json`` last, sync everything and publish the folder (replacing an older episode of
+        that name); see the module docstring."""
         _json(self.dir / "manifest.json", {"format": FORMAT, "files": sorted(self.files), **summary})
+        for path in sorted(self.dir.rglob("*"), key=lambda p: len(p.parts), reverse=True):  # files, then folders
+            _fsync(path)
+        _fsync(self.dir)
         if self.final.exists():
             shutil.rmtree(self.final)
         self.dir.rename(self.final)
+        _fsync(self.final.parent)
         return self.final
 
 
 def is_complete(folder: str | Path) -> bool:
     """Whether ``folder`` is a published episode (it has its manifest and no partial name)."""
     f = Path(folder)
-    return (f / "manifest.json").is_file() and not f.name.endswith(".partial")
+    return (f / "manifest.json").is_file() and not f.name.endswith(PARTIAL)
 
 
 def read_manifest(folder: str | Path) -> dict[str, Any]:
@@ -136,3 +174,35 @@ def read_manifest(folder: str | Path) -> dict[str, Any]:
     if not is_complete(folder):
         raise ValueError(f"{folder}: not a complete episode (no manifest.json)")
     return json.loads((Path(folder) / "manifest.json").read_text(encoding="utf-8"))
+
+
+def list_episodes(root: str | Path) -> list[dict[str, Any]]:
+    """The complete episodes under ``root``, sorted by name: each manifest with ``id`` (the folder's name) and
+    ``path``. A missing ``root`` lists nothing; a partial folder or one without a readable manifest is left out."""
+    r = Path(root)
+    if not r.is_dir():
+        return []
+    out = []
+    for folder in sorted(r.iterdir()):
+        if not folder.is_dir() or not is_complete(folder):
+            continue
+        try:
+            manifest = json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+            continue
+        if isinstance(manifest, dict):
+            out.append({"id": folder.name, "path": str(folder), **manifest})
+    return out
+
+
+def clean_partials(root: str | Path) -> list[Path]:
+    """Remove the ``.<name>.partial`` folders a killed writer left under ``root``; returns what was removed."""
+    r = Path(root)
+    if not r.is_dir():
+        return []
+    removed = []
+    for folder in sorted(r.iterdir()):
+        if folder.is_dir() and folder.name.startswith(".") and folder.name.endswith(PARTIAL):
+            shutil.rmtree(folder)
+            removed.append(folder)
+    return removed
