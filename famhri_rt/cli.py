@@ -20,6 +20,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "famhri_rt.commands.lint",
     "famhri_rt.commands.fuse",
     "famhri_rt.commands.interact",
+    "famhri_rt.commands.replay",
     "famhri_rt.commands.eval",
     "famhri_rt.commands.faults",
     "famhri_rt.commands.gaze",

@@ -170,12 +170,13 @@ def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int
     runs in its own process); ``confirmer`` answers instead of the synthetic user (the daemon's API).
     ``Staged.sim_state`` is the world's state at the start of the attempt, before the user speaks (the episode's
     ``extra/sim_state.json``, from which ``famhri replay`` starts)."""
-    from famhri_rt import sim_state
-    from famhri_rt.sim.backend import MujocoPanda
+    from famhri_rt.sim.backend import MujocoPanda  # famhri_rt.sim first: it picks MUJOCO_GL before mujoco loads
     from famhri_rt.sim.user.confirmer import SimConfirmer
     from famhri_rt.sim.user.detector import SimDetector
     from famhri_rt.sim.user.frames import SimFrameSource
     from famhri_rt.sim.user.user import make_user, write_recording
+
+    from famhri_rt import sim_state
 
     start = sim_state.capture(world.model, world.data)
     user = make_user(world, spec.say, spec.looks, spans, options, seed=user_seed)
