@@ -268,3 +268,9 @@ def test_status_works_without_a_token_and_events_stop_after_count(fake: FakeDaem
     assert main(["client", "--url", fake.url, "events", "--count", "2", "--json"]) == 0
     lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
     assert lines == [{"event": "state", "data": {"state": "idle"}}, {"event": "ticks", "data": {"count": 5}}]
+
+
+def test_an_event_stream_that_ends_before_count_is_reported(fake: FakeDaemon, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["client", "--url", fake.url, "events", "--count", "5"]) == 2
+    captured = capsys.readouterr()
+    assert captured.out.splitlines()[0].startswith("state") and "after 2 of 5 events" in captured.err

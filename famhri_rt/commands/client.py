@@ -160,7 +160,12 @@ def _say(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int:
         return EXIT_OK
     if not args.json:
         out.write(f"interaction {interaction_id}\n")
-    final = follow_interaction(client, interaction_id, out, quiet=args.json)
+    try:
+        final = follow_interaction(client, interaction_id, out, quiet=args.json)
+    except KeyboardInterrupt:
+        sys.stderr.write(f"famhri client: stopped following interaction {interaction_id}; it goes on "
+                         f"(famhri client cancel {interaction_id} stops it)\n")
+        return 130
     if args.json:
         _emit(out, final)
     else:
@@ -255,6 +260,8 @@ def _events(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int
                 break
     finally:
         stream.close()
+    if args.count is not None and seen < args.count:
+        return _fail(f"the daemon at {client.url} ended the event stream after {seen} of {args.count} events", EXIT_USAGE)
     return EXIT_OK
 
 
