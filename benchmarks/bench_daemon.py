@@ -32,8 +32,10 @@ with SIGTERM and checks that it exits 0.
 
 References measured in this process, before the daemon starts and with the
 same load on the machine: a bare Python 1 kHz ``time.sleep`` loop's wake-up
-lateness (3 s), and the status latency of the idle daemon (200 requests before
-any load); the figures are also printed as ratios against them. The load
+lateness (3 s), the status latency of the idle daemon (200 requests before any
+load), and the speed unit (``speed_unit.py``: one ``pink.solve_ik``, 1000
+calls; needs the ``bench`` extra); the figures are also printed as ratios
+against them (``ratios``). The load
 average is read at the start and the end.
 
 ``--json`` prints one object: ``lateness_p50_us``, ``lateness_p99_us``,
@@ -64,7 +66,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from famhri_rt.daemon_client import DaemonClient, DaemonError
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from speed_unit import MissingBenchExtra, measure_unit  # noqa: E402
+
+from famhri_rt.daemon_client import DaemonClient, DaemonError  # noqa: E402
 
 SAY_PUT = "put this on that plate"
 SAY_POUR = "put this on that then pour something from this on it"
@@ -361,6 +367,7 @@ def build_report(args: argparse.Namespace, final: dict[str, Any], status: Status
     report["ratios"] = {
         "lateness_p99_vs_bare_loop": _ratio(report["lateness_p99_us"], bare["lateness_p99_us"]),
         "api_p99_vs_idle": _ratio(report["api_p99_ms"], idle["api_p99_ms"]),
+        "tick_p99_in_pink_solves": _ratio(report["tick_p99_us"], reference.get("pink_solve_ik_us")),
     }
     report["targets"] = {
         "missed_deadlines_0": report["missed_deadlines"] == 0,
@@ -393,7 +400,8 @@ def print_table(r: dict[str, Any]) -> None:
     print(f"{'  during pours':<26}{_f(pour['lateness_p50_us']):>10}{_f(pour['lateness_p99_us']):>10}"
           f"{_f(pour['lateness_max_us']):>10}   {pour['count'] or 0} pour ticks, missed {pour['missed_deadlines']}")
     print(f"{'tick compute us':<26}{_f(r['tick_p50_us']):>10}{_f(r['tick_p99_us']):>10}{'':>10}   "
-          f"pours p99 {_f(pour['tick_p99_us'])}")
+          f"pours p99 {_f(pour['tick_p99_us'])}; p99 = {_f(r['ratios']['tick_p99_in_pink_solves'], '.2f')} "
+          f"pink.solve_ik ({_f(r['reference']['pink_solve_ik_us'])} us)")
     print(f"{'GET /status ms':<26}{_f(r['api_p50_ms'], '.2f'):>10}{_f(r['api_p99_ms'], '.2f'):>10}"
           f"{_f(r['api_max_ms'], '.2f'):>10}   idle daemon p99 {_f(idle['api_p99_ms'], '.2f')} "
           f"(x{_f(r['ratios']['api_p99_vs_idle'], '.2f')}); {r['api_requests']} requests, {r['api_errors']} errors")
@@ -432,6 +440,11 @@ def main(argv: list[str] | None = None) -> int:
     load_start = os.getloadavg()
     print("reference: a bare 1 kHz sleep loop for 3 s ...", file=log, flush=True)
     bare = bare_loop_lateness()
+    try:
+        unit_us: float | None = measure_unit(1000).median_ms * 1e3
+    except MissingBenchExtra as exc:
+        print(f"bench_daemon: no speed unit ({exc})", file=log)
+        unit_us = None
     tmp = tempfile.TemporaryDirectory(prefix="bench_daemon_")
     proc: subprocess.Popen[bytes] | None = None
     log_path: Path | None = None
@@ -452,7 +465,7 @@ def main(argv: list[str] | None = None) -> int:
             client.status()
             idle.append((time.perf_counter() - t0) * 1e3)
             time.sleep(0.01)
-        reference = {"bare_loop": bare, "idle_status": {"api_p50_ms": percentile(idle, 0.5),
+        reference = {"bare_loop": bare, "pink_solve_ik_us": unit_us, "idle_status": {"api_p50_ms": percentile(idle, 0.5),
                                                          "api_p99_ms": percentile(idle, 0.99), "requests": len(idle)}}
         status, events = StatusLoad(url), EventReader(url)
         threads = [threading.Thread(target=status.run, daemon=True), threading.Thread(target=events.run, daemon=True)]
