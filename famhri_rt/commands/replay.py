@@ -50,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
         sys.stderr.write(f"famhri replay: --tol must be >= 0 m, got {args.tol}\n")
         return 2
     if args.rerun:
-        from famhri_rt.replay.rerun import RerunMissing, check_rerun
+        from famhri_rt.replay.rerun_recording import RerunMissing, check_rerun
 
         try:
             check_rerun()
@@ -65,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         d = result.to_json()
         if args.rerun:
-            from famhri_rt.replay.rerun import write_rerun
+            from famhri_rt.replay.rerun_recording import write_rerun
 
             try:
                 d["rerun"] = str(write_rerun(result, args.rerun))

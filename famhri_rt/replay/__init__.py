@@ -6,7 +6,7 @@
 - :mod:`.answers`: the agents' recorded answers, matched exactly, else by agent and attempt order;
 - :mod:`.confirmer`: the recorded confirmation answers, in order;
 - :mod:`.compare`: the comparisons and their tolerance (5 mm);
-- :mod:`.rerun`: a Rerun recording of the replay (``rerun-sdk``, the ``viz`` extra).
+- :mod:`.rerun_recording`: a Rerun recording of the replay (``rerun-sdk``, the ``viz`` extra).
 """
 
 from .compare import TOL_M, compare
