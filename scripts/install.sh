@@ -11,5 +11,5 @@ if command -v apt-get >/dev/null 2>&1; then
 fi
 # A CPU torch first (from this machine's disk), so that no extra pulls in a CUDA build.
 python3 -m pip install -q --disable-pip-version-check "torch==2.13.0"
-python3 -m pip install -q --disable-pip-version-check -e ".[dev,aria,bench,embedded,llm,scale]"
+python3 -m pip install -q --disable-pip-version-check -e ".[dev,aria,bench,embedded,llm,scale,viz]"
 echo "famhri-rt installed: $(command -v famhri) $(command -v famhri-lint)"
