@@ -26,8 +26,8 @@ No face or pupil image is written.
 
 Crash safety: the folder is filled under a temporary name
 (``.<name>.partial``); :meth:`EpisodeWriter.close` writes ``manifest.json``
-last, ``fsync``\ s every file and the folder, renames the folder to
-``<name>`` and ``fsync``\ s the parent, so after ``close`` returns the episode
+last, syncs every file and the folder to disk (``fsync``), renames the folder
+to ``<name>`` and syncs the parent, so after ``close`` returns the episode
 survives a power cut, and before it no folder looks complete: an episode is
 complete exactly when its name has no ``.partial`` and its ``manifest.json``
 exists. :func:`list_episodes` lists only those; :func:`clean_partials`
