@@ -78,7 +78,7 @@ STATUS_HZ = 100.0
 #: How long one interaction may take before it is cancelled (s).
 INTERACTION_TIMEOUT_S = 180.0
 LOOP_KEYS = ("count", "lateness_p50_us", "lateness_p99_us", "lateness_max_us", "missed_deadlines", "tick_p50_us",
-             "tick_p99_us")
+             "tick_p99_us", "tick_max_us")
 
 
 def percentile(xs: list[float], q: float) -> float:
@@ -353,7 +353,7 @@ def build_report(args: argparse.Namespace, final: dict[str, Any], status: Status
     api = status.latencies_ms
     report: dict[str, Any] = {
         **{k: loop[k] for k in ("lateness_p50_us", "lateness_p99_us", "lateness_max_us", "missed_deadlines", "tick_p99_us")},
-        "tick_p50_us": loop["tick_p50_us"], "ticks": loop["count"],
+        "tick_p50_us": loop["tick_p50_us"], "tick_max_us": loop["tick_max_us"], "ticks": loop["count"],
         "estop_ticks": max(measured) if measured else None,
         "api_p50_ms": percentile(api, 0.5), "api_p99_ms": percentile(api, 0.99), "api_max_ms": max(api, default=float("nan")),
         "api_requests": len(api), "api_errors": len(status.errors), "api_error_samples": status.errors[:5],
@@ -399,7 +399,7 @@ def print_table(r: dict[str, Any]) -> None:
           f"(x{_f(r['ratios']['lateness_p99_vs_bare_loop'], '.2f')})")
     print(f"{'  during pours':<26}{_f(pour['lateness_p50_us']):>10}{_f(pour['lateness_p99_us']):>10}"
           f"{_f(pour['lateness_max_us']):>10}   {pour['count'] or 0} pour ticks, missed {pour['missed_deadlines']}")
-    print(f"{'tick compute us':<26}{_f(r['tick_p50_us']):>10}{_f(r['tick_p99_us']):>10}{'':>10}   "
+    print(f"{'tick compute us':<26}{_f(r['tick_p50_us']):>10}{_f(r['tick_p99_us']):>10}{_f(r['tick_max_us']):>10}   "
           f"pours p99 {_f(pour['tick_p99_us'])}; p99 = {_f(r['ratios']['tick_p99_in_pink_solves'], '.2f')} "
           f"pink.solve_ik ({_f(r['reference']['pink_solve_ik_us'])} us)")
     print(f"{'GET /status ms':<26}{_f(r['api_p50_ms'], '.2f'):>10}{_f(r['api_p99_ms'], '.2f'):>10}"
