@@ -233,3 +233,34 @@ def test_an_episode_name_that_is_not_a_plain_folder_name_is_refused(tmp_path: Pa
     for bad in ("", ".hidden", "a/b"):
         with pytest.raises(ValueError, match="a plain folder name"):
             EpisodeWriter(tmp_path, bad)
+
+
+@pytest.mark.slow  # two attempts and a replay (~50 s)
+def test_a_repeated_command_stores_and_replays_the_second_attempt(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """C4: the user refuses every candidate of the first attempt and says it again; the episode holds the
+    second attempt's inputs, answers and start state (after the first attempt's hovers), and replays to it."""
+    from famhri_rt.sim.user import confirmer as sim_confirmer
+    from famhri_rt.trial import REPEAT_SEED, Agents, TrialSpec, run_trial
+
+    made: list[object] = []
+    honest = sim_confirmer.SimConfirmer.honest
+
+    def first_user_refuses(self: Any, object_id: str | None, target: int | None = None) -> bool:
+        return False if self is made[0] else honest(self, object_id, target)
+
+    init = sim_confirmer.SimConfirmer.__init__
+
+    def remember(self: Any, *a: Any, **k: Any) -> None:
+        init(self, *a, **k)
+        made.append(self)
+
+    monkeypatch.setattr(sim_confirmer.SimConfirmer, "__init__", remember)
+    monkeypatch.setattr(sim_confirmer.SimConfirmer, "honest", first_user_refuses)
+    result = run_trial(TrialSpec("S3", 1, "pick up this cup", ["cup_1"]), Agents("embedded"), out_dir=tmp_path)
+    assert result.repeated and result.success and len(made) == 2 and result.episode is not None
+    state = json.loads((result.episode / "extra/sim_state.json").read_text())
+    assert state["time"] > 1.0  # the first attempt's hovers ran before it
+    assert json.loads((result.episode / "extra/user.json").read_text())["user_seed"] == REPEAT_SEED
+    monkeypatch.undo()
+    code, out, _ = _cli(["replay", str(result.episode), "--json"])
+    assert code == 0 and json.loads(out)["same"]
