@@ -116,27 +116,50 @@ class Agents:
         self.planning = PlanningAgent(self.backend, kinematic=kinematic)
 
 
-def run_trial(spec: TrialSpec, agents: Agents, out_dir: str | Path | None = None) -> TrialResult:
-    """Build, run and judge one trial (see the module docstring)."""
+@dataclass
+class Robot:
+    """Where a trial's arm is, when it is not an executor over the trial's own world (the daemon's arm).
+
+    ``world``: the world the user, the frames and the judge see; ``cell(frames)``: the robot side of the
+    pipeline; ``sync()``: bring ``world`` up to date (before the user speaks and before judging);
+    ``confirmer``: answers instead of the synthetic user; ``on_stage``: told of each stage as it ends."""
+
+    world: Any
+    cell: Callable[[Any], Any]
+    sync: Callable[[], Any] = lambda: None
+    confirmer: Any = None
+    on_stage: Callable[[Any], None] | None = None
+
+
+def run_trial(spec: TrialSpec, agents: Agents, out_dir: str | Path | None = None,
+              robot: Robot | None = None) -> TrialResult:
+    """Build, run and judge one trial (see the module docstring); ``robot`` puts it on an arm elsewhere."""
     from famhri_rt.sim.executor_channels import SimChannels
     from famhri_rt.sim.judge import Judge
     from famhri_rt.sim.user.options import UserOptions
     from famhri_rt.sim.world import build_world
 
-    world = build_world(spec.scenario, spec.seed)
+    if robot is not None:
+        robot.sync()
+    world = build_world(spec.scenario, spec.seed) if robot is None else robot.world
     channels = SimChannels(world)
     check_looks(spec.looks, channels.latest().ids)
     spans = spans_for(agents.command, spec.say, len(spec.looks))
     judge = Judge(world)
     options = spec.options or UserOptions()
     with tempfile.TemporaryDirectory(prefix="famhri-user-") as tmp:
-        outcome, s = _attempt(world, channels, spec, spans, options, agents, spec.user_seed, Path(tmp) / "try1")
+        outcome, s = _attempt(world, channels, spec, spans, options, agents, spec.user_seed, Path(tmp) / "try1",
+                              robot)
         repeated = False
         if outcome.failure_stage in ("confirm", "fusion") and outcome.confirmations:  # C4: say it again, once
             repeated = True
             s.frames.close()
+            if robot is not None:
+                robot.sync()
             outcome, s = _attempt(world, channels, spec, spans, options, agents, spec.user_seed + REPEAT_SEED,
-                                  Path(tmp) / "try2")
+                                  Path(tmp) / "try2", robot)
+        if robot is not None:
+            robot.sync()
         result = _judge(spec, outcome, judge, world)
         result.repeated = repeated
         if out_dir is not None:
@@ -193,8 +216,13 @@ def stage(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int
 
 
 def _attempt(world: Any, channels: Any, spec: TrialSpec, spans: list[tuple[int, int]], options: Any, agents: Agents,
-             user_seed: int, folder: Path) -> tuple[InteractionOutcome, Staged]:
-    s = stage(world, channels, spec, spans, options, agents, user_seed, folder)
+             user_seed: int, folder: Path, robot: Robot | None = None) -> tuple[InteractionOutcome, Staged]:
+    if robot is None:
+        s = stage(world, channels, spec, spans, options, agents, user_seed, folder)
+    else:
+        s = stage(world, channels, spec, spans, options, agents, user_seed, folder, cell=robot.cell,
+                  confirmer=robot.confirmer)
+        s.interaction.on_stage = robot.on_stage
     return s.interaction.run(s.rec, s.frames), s
 
 
