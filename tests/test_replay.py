@@ -264,3 +264,23 @@ def test_a_repeated_command_stores_and_replays_the_second_attempt(tmp_path: Path
     monkeypatch.undo()
     code, out, _ = _cli(["replay", str(result.episode), "--json"])
     assert code == 0 and json.loads(out)["same"]
+
+
+@pytest.mark.parametrize("rel, key, value, named", [
+    ("extra/user.json", "seed", "one", "'seed' must be an integer >= 0"),
+    ("extra/user.json", "user_seed", -3, "'user_seed' must be an integer >= 0"),
+    ("extra/user.json", "looks", [3], "looks[0] must be an object id or [x, y]"),
+    ("extra/user.json", "scenario", "S9", "unknown scenario 'S9'"),
+    ("extra/user.json", "user_file", "{", "'user_file' is not the synthetic user's JSON"),
+    ("extra/user.json", "expect_effects", [{"kind": "levitated"}], "'expect_effects' must be a list of effects"),
+    ("extra/sim_state.json", "spec", 1, "'spec' is 1; this runtime restores mjSTATE_INTEGRATION"),
+    ("outcome.json", "confirmations", "yes", "'confirmations' must be a list of objects with 'answer'"),
+])
+def test_a_bad_field_is_exit_2_naming_file_and_field(episode: Path, tmp_path: Path, rel: str, key: str, value: Any,
+                                                     named: str) -> None:
+    ep = _copy(episode, tmp_path / "bad")
+    doc = json.loads((ep / rel).read_text())
+    doc[key] = value
+    (ep / rel).write_text(json.dumps(doc))
+    code, out, err = _cli(["replay", str(ep)])
+    assert code == 2 and out == "" and named in err and rel in err and "Traceback" not in err

@@ -87,12 +87,17 @@ def compare_plan(recorded: Any, replayed: Any, tol_m: float = TOL_M) -> dict[str
     return {"same": not why, "recorded": recorded, "replayed": replayed, "why": why, "tolerance_m": tol_m}
 
 
-def outcome_summary(doc: dict[str, Any]) -> dict[str, Any]:
+def _items(value: Any) -> list[Any]:
+    return value if isinstance(value, list) else [] if value is None else [value]
+
+
+def outcome_summary(doc: Any) -> dict[str, Any]:
     """What of an outcome is compared: success, failure stage, fault codes, confirmations (object, answer)."""
-    return {"success": doc.get("success"), "failure_stage": doc.get("failure_stage"),
-            "faults": [f.get("code") if isinstance(f, dict) else f for f in doc.get("faults") or []],
+    d = doc if isinstance(doc, dict) else {}
+    return {"success": d.get("success"), "failure_stage": d.get("failure_stage"),
+            "faults": [f.get("code") if isinstance(f, dict) else f for f in _items(d.get("faults"))],
             "confirmations": [[c.get("object"), c.get("answer")] if isinstance(c, dict) else c
-                              for c in doc.get("confirmations") or []]}
+                              for c in _items(d.get("confirmations"))]}
 
 
 def compare_outcome(recorded: dict[str, Any], replayed: dict[str, Any]) -> dict[str, Any]:

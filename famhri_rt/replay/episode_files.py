@@ -94,6 +94,17 @@ def _object(value: Any, where: str, keys: tuple[str, ...]) -> dict[str, Any]:
     return value
 
 
+def _check_looks(looks: Any, where: Path) -> None:
+    """Each look is an object id or a table point ``[x, y]`` (m)."""
+    if not isinstance(looks, list) or not looks:
+        raise EpisodeError(f"{where}: 'looks' must be a non-empty list")
+    for k, lk in enumerate(looks):
+        point = isinstance(lk, list) and len(lk) == 2 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in lk)
+        if not (isinstance(lk, str) or point):
+            raise EpisodeError(f"{where}: looks[{k}] must be an object id or [x, y] in metres, got {lk!r}")
+
+
 def load_episode(folder: str | Path) -> EpisodeFiles:
     """The episode in ``folder``, every needed file present and readable; raises :class:`EpisodeError`."""
     f = Path(folder)
@@ -112,8 +123,13 @@ def load_episode(folder: str | Path) -> EpisodeFiles:
         raise EpisodeError(f"{f}: agents.jsonl is missing")
     user = _object(_read_json(f, "extra/user.json"), f"{f / 'extra/user.json'}",
                    ("scenario", "seed", "say", "looks", "user_file"))
-    if not isinstance(user["seed"], int) or isinstance(user["seed"], bool):
-        raise EpisodeError(f"{f / 'extra/user.json'}: 'seed' must be an integer, got {user['seed']!r}")
+    for key in ("seed", "user_seed"):
+        v = user.get(key, 0)
+        if not isinstance(v, int) or isinstance(v, bool) or v < 0:
+            raise EpisodeError(f"{f / 'extra/user.json'}: {key!r} must be an integer >= 0, got {v!r}")
+    _check_looks(user["looks"], f / "extra/user.json")
+    if not isinstance(user["say"], str) or not isinstance(user["scenario"], str):
+        raise EpisodeError(f"{f / 'extra/user.json'}: 'say' and 'scenario' must be strings")
     try:
         user_file = json.loads(user["user_file"])
     except (TypeError, json.JSONDecodeError) as exc:

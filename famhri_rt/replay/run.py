@@ -24,9 +24,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
-from famhri_rt.effects import Effect
+from famhri_rt.effects import Effect, EffectKind
 
 from .answers import EpisodeAnswers
 from .compare import TOL_M, compare
@@ -73,9 +73,13 @@ def _effects(user: dict[str, Any], where: Path) -> list[Effect] | None:
             raise EpisodeError(f"{where}: the expectations are stored only as text ('expect'), not as "
                                "'expect_effects' (an episode of an older format)")
         return None
+    kinds = get_args(EffectKind)
+    if not isinstance(raw, list) or not all(isinstance(e, dict) and e.get("kind") in kinds for e in raw):
+        raise EpisodeError(f"{where}: 'expect_effects' must be a list of effects, each with a 'kind' of "
+                           f"{', '.join(kinds)}")
     try:
         return [Effect(**{k: tuple(v) if isinstance(v, list) else v for k, v in e.items()}) for e in raw]
-    except (TypeError, AttributeError) as exc:
+    except TypeError as exc:
         raise EpisodeError(f"{where}: 'expect_effects' is not a list of effects ({exc})") from None
 
 
@@ -105,8 +109,8 @@ def replay(folder: str | Path, tol_m: float = TOL_M) -> ReplayResult:
         answers = EpisodeAnswers(ep.agents)
     except (GazeError, AgentConfigError, FileNotFoundError) as exc:
         raise EpisodeError(str(exc)) from None
-    world = build_world(ep.scenario, ep.seed)
     try:
+        world = build_world(ep.scenario, ep.seed)
         sim_state.restore(world.model, world.data, ep.sim_state, str(ep.folder / "extra/sim_state.json"))
         camera = glasses_camera(ep.T_device_rgb)
         frames = SimFrameSource(world, rec.trajectory, camera)
