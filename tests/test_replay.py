@@ -284,3 +284,11 @@ def test_a_bad_field_is_exit_2_naming_file_and_field(episode: Path, tmp_path: Pa
     (ep / rel).write_text(json.dumps(doc))
     code, out, err = _cli(["replay", str(ep)])
     assert code == 2 and out == "" and named in err and rel in err and "Traceback" not in err
+
+
+def test_rerun_without_rerun_sdk_is_exit_2_saying_how_to_install(episode: Path, tmp_path: Path,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "rerun", None)  # import rerun now raises ImportError
+    code, out, err = _cli(["replay", str(episode), "--rerun", str(tmp_path / "x.rrd")])
+    assert code == 2 and out == "" and "pip install 'famhri-rt[viz]'" in err
+    assert not (tmp_path / "x.rrd").exists()
