@@ -101,8 +101,10 @@ class EpisodeAnswers:
         for n, raw in enumerate(self.path.read_text(encoding="utf-8").splitlines(), start=1):
             if raw.strip():
                 value = json.loads(raw)
-                if isinstance(value.get("request"), dict):
-                    self.calls.append((n, value["request"], value))
+                self.calls.append((n, value["request"] if isinstance(value.get("request"), dict) else {}, value))
+        # a line may hold only the request's key (the replay backend's format): it can match exactly only
+        self.keys = {n: canonical_key(value["request"]) if isinstance(value.get("request"), dict) else value["key"]
+                     for n, _, value in self.calls}
         self.given: set[int] = set()
         self.matches: list[Match] = []
 
@@ -110,11 +112,12 @@ class EpisodeAnswers:
         """The recorded answer to ``request``: exact, else by order within the tolerance, else none."""
         key = request.key()
         for n, payload, value in self.calls:
-            if n not in self.given and canonical_key(payload) == key:
+            if n not in self.given and self.keys[n] == key:
                 return self._give(request, n, value, "exact", 0.0)
         reason = "no recorded call of this agent and attempt left"
         for n, payload, value in self.calls:
-            if n in self.given or payload.get("agent") != request.agent or payload.get("attempt") != request.attempt:
+            if n in self.given or not payload or payload.get("agent") != request.agent or \
+                    payload.get("attempt") != request.attempt:
                 continue
             diff, why = numeric_diff(request.payload(), payload)
             if not why:
