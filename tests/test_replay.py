@@ -151,7 +151,8 @@ def test_a_tampered_plan_or_outcome_is_different_within_the_tolerance_not() -> N
            "confirmations": [{"object": "cup_1", "answer": True}]}
     assert compare(rec, dict(rec))["same"]
     assert "success" in compare(rec, {**rec, "success": False})["outcome"]["why"]
-    assert "confirmations" in compare(rec, {**rec, "confirmations": [{"object": "cup_1", "answer": False}]})["outcome"]["why"]
+    refused = {**rec, "confirmations": [{"object": "cup_1", "answer": False}]}
+    assert "confirmations" in compare(rec, refused)["outcome"]["why"]
 
 
 @pytest.mark.parametrize("remove, named", [("manifest.json", "manifest.json is missing"),
@@ -236,7 +237,8 @@ def test_an_episode_name_that_is_not_a_plain_folder_name_is_refused(tmp_path: Pa
 
 
 @pytest.mark.slow  # two attempts and a replay (~50 s)
-def test_a_repeated_command_stores_and_replays_the_second_attempt(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_repeated_command_stores_and_replays_the_second_attempt(tmp_path: Path,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
     """C4: the user refuses every candidate of the first attempt and says it again; the episode holds the
     second attempt's inputs, answers and start state (after the first attempt's hovers), and replays to it."""
     from famhri_rt.sim.user import confirmer as sim_confirmer

@@ -36,7 +36,8 @@ def _print(d: dict[str, Any]) -> None:
         c = d[key]
         print(f"{key:<9} {'same' if c['same'] else 'DIFFERENT: ' + c['why']}")
     for m in d["agents"]:
-        print(f"agent {m['agent']} attempt {m['attempt']}: {m['how']}" + (f" ({m['reason']})" if m.get("reason") else ""))
+        why = f" ({m['reason']})" if m.get("reason") else ""
+        print(f"agent {m['agent']} attempt {m['attempt']}: {m['how']}{why}")
     for n in d["notes"]:
         print(f"note: {n}")
     print("SAME" if d["same"] else "DIFFERENT")

@@ -125,13 +125,15 @@ class EpisodeAnswers:
             reason = f"line {n} differs: {why}"
             break
         self.matches.append(Match(request.agent, request.attempt, "missing", 0, reason=reason))
-        error = f"no recorded answer for this {request.agent} request (attempt {request.attempt}) in {self.path}: {reason}"
+        error = (f"no recorded answer for this {request.agent} request (attempt {request.attempt}) in {self.path}: "
+                 f"{reason}")
         return Answer(text=None, record=CallRecord(backend=self.name, agent=request.agent, latency_ms=0.0, error=error))
 
     def _give(self, request: AgentRequest, n: int, value: dict[str, Any], how: How, diff: float) -> Answer:
         self.given.add(n)
         self.matches.append(Match(request.agent, request.attempt, how, n, diff))
         text = value.get("answer")
-        error = None if text is not None else (value.get("error") or f"the recorded call at {self.path}:{n} gave no answer")
+        error = None if text is not None else (value.get("error") or
+                                               f"the recorded call at {self.path}:{n} gave no answer")
         record = CallRecord(backend=self.name, agent=request.agent, latency_ms=0.0, error=error)
         return Answer(text=text, record=record, extra={"line": n})
