@@ -209,6 +209,8 @@ def run_interaction(client: DaemonClient, say: str, look: list[str]) -> dict[str
 
 def succeeded(d: dict[str, Any]) -> bool:
     """An ended interaction's verdict (the daemon's ``success`` when given, else no failure and no fault)."""
+    if d.get("state") in ("cancelled", "stopped", "failed") or d.get("error"):
+        return False
     return bool(d["success"]) if "success" in d else d.get("failure") is None and not d.get("faults")
 
 
@@ -235,7 +237,7 @@ def interaction_phase(client: DaemonClient, seconds: float, pour_every: int, log
         ok = succeeded(d)
         successes += ok
         if not ok:
-            failures.append(f"{say} {look}: {d.get('failure') or d.get('faults')}")
+            failures.append(f"{say} {look}: {d.get('state')}: {d.get('failure') or d.get('error') or d.get('faults')}")
         print(f"interaction {count}: {'ok' if ok else 'FAILED'} {d.get('state')} {say!r} {look} "
               f"{d['wall_s']:.1f} s", file=log, flush=True)
         if pour:
@@ -360,7 +362,8 @@ def build_report(args: argparse.Namespace, final: dict[str, Any], status: Status
         "pour": loop_figures(ticks.get("pour") or {}),
         "interactions": interactions, "estops": estops,
         "events": {"counts": events.counts, "errors": events.errors[:5]},
-        "last_fault": final.get("last_fault"),
+        "last_fault": final.get("last_fault"), "scheduling": final.get("scheduling"),
+        "lost_tick_rows": final.get("lost_tick_rows"),
         "reference": reference, "daemon_exit": daemon_exit, "load_avg": load, "seconds": args.seconds,
     }
     bare, idle = reference["bare_loop"], reference["idle_status"]

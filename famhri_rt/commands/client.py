@@ -126,10 +126,13 @@ def _status(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int
         _emit(out, s)
         return EXIT_OK
     out.write(f"state {s.get('state')}{' (E-STOPPED)' if s.get('estopped') else ''}; interaction "
-              f"{s.get('interaction') or '-'}; run {s.get('run') or '-'}\n")
+              f"{s.get('interaction') or '-'}; run {s.get('run') or '-'}"
+              f"{'' if s.get('loop_alive', True) else '; the control loop is NOT running'}\n")
     out.write(f"scene {s.get('scenario')} seed {s.get('seed')}; tick {s.get('tick')}; up {_num(s.get('uptime_s'), '.1f')} s\n")
     ticks = s.get("ticks") or {}
     out.write(f"loop: {_loop_line(ticks)}\n")
+    if s.get("scheduling"):
+        out.write(f"loop scheduling: {json.dumps(s['scheduling'])}\n")
     if ticks.get("pour"):
         out.write(f"pour: {_loop_line(ticks['pour'])}\n")
     fault = s.get("last_fault")
@@ -330,9 +333,11 @@ def follow_run(client: DaemonClient, run_id: str, out: IO[str], quiet: bool = Fa
 
 def interaction_succeeded(d: dict[str, Any]) -> bool:
     """An ended interaction's verdict: its ``success`` when the daemon gives one, else no failure and no fault."""
+    if d.get("state") in ("cancelled", "stopped", "failed") or d.get("error"):
+        return False
     if "success" in d:
         return bool(d["success"])
-    return d.get("failure") is None and not d.get("faults") and d.get("state") not in ("cancelled", "stopped", "failed")
+    return d.get("failure") is None and not d.get("faults")
 
 
 # -- reading and printing -----------------------------------------------------------------------------------------
@@ -413,7 +418,7 @@ def _print_interaction(d: dict[str, Any], out: IO[str]) -> None:
     elif interaction_succeeded(d):
         out.write(f"SUCCESS ({d.get('state')})\n")
     else:
-        out.write(f"FAILED ({d.get('state')}): {d.get('failure') or 'see faults and effects'}\n")
+        out.write(f"FAILED ({d.get('state')}): {d.get('failure') or d.get('error') or 'see faults and effects'}\n")
 
 
 def _print_run(d: dict[str, Any], out: IO[str]) -> None:
