@@ -26,6 +26,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "famhri_rt.commands.gaze",
     "famhri_rt.commands.run_plan",
     "famhri_rt.commands.scene",
+    "famhri_rt.commands.serve",
     "famhri_rt.commands.client",
 )
 

@@ -32,6 +32,10 @@ class ExecutorConfig:
     - ``scene_period``, ``contact_period`` (ticks): perception and contact rates;
     - ``paced``: run on the wall clock (else simulated time, as fast as possible);
       ``max_consecutive_misses`` and ``hard_bound`` (s) are the paced deadline rule;
+    - ``cpu_time``: a tick's compute time is the loop thread's CPU time
+      (``CLOCK_THREAD_CPUTIME_ID``) instead of wall time, so time the CPU is
+      taken away (the hypervisor's steal, the kernel) is not counted as the
+      controller's work; it shows as the next wake-up's lateness (the daemon);
     - ``settle_time`` (s): hold still at the end before judging the outcome;
     - ``blocked_distance``, ``blocked_lag`` (m): a move is blocked (FLT520) when a
       proxy is within ``d_safe + blocked_distance`` while the commanded TCP lags
@@ -69,6 +73,7 @@ class ExecutorConfig:
     paced: bool = False
     max_consecutive_misses: int = 20
     hard_bound: float = 0.005
+    cpu_time: bool = False
     settle_time: float = 1.5
     blocked_distance: float = 0.003
     blocked_lag: float = 0.005

@@ -83,6 +83,22 @@ class Controller:
         self.inject = LoopInjection()
         self.set_scene(scene)
 
+    def restart(self, q0: np.ndarray, scene: Scene) -> None:
+        """Begin a new run at rest at ``q0``: a new jerk filter, joint monitor and reference; the QP and the
+        distance field (whose construction costs several ticks) are kept, as is the obstacle list of
+        unchanged objects."""
+        cfg, kin = self.cfg, self.kin
+        self.filter = JointFilter(q0, cfg.dt)
+        self.monitor = JointMonitor(cfg.dt)
+        self.monitor.seed(np.zeros(7))
+        pose = kin.tcp_pose(q0)
+        self.reference = CartesianReference(CartesianState.at_rest(pose.translation, pose.rotation), cfg.dt, cfg.motion)
+        self.q_nom = np.array(q0, dtype=float)
+        self.exclude = frozenset()
+        self.gripper_width = 0.08
+        self.inject = LoopInjection()
+        self.set_scene(scene)
+
     def set_scene(self, scene: Scene) -> None:
         """Use the newest perceived scene for obstacles and the workspace."""
         self.scene = scene

@@ -45,6 +45,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -77,6 +78,7 @@ from .clock import SimClock, WallClock
 from .config import ExecutorConfig
 from .controller import Controller
 from .injection import LoopInjection
+from .offload import Offload
 from .recorder import Recorder
 from .retarget import moved, step_targets
 from .segment_check import SegmentChecker
@@ -130,8 +132,13 @@ class Executor:
         self.unplanned_contact: tuple[str, str] | None = None  # what touched, for the fault report
         self.blocked_by: str | None = None  # what the exact-mesh sweep hit
         self.retargeted: list[tuple[int, str]] = []  # (step, object id) re-compiled because the object moved
+        self.on_brake_tick: list[Callable[[int], None]] = []  # called after each tick of a safe stop
+        self.offload: Offload | None = None  # where compiling and pre-segment checks run (None: inline)
+        self.pace: Any = None  # a running clock shared with the caller's loop (used as is, never restarted)
         self.k = 0
+        self.last_compute = self.last_lateness = 0.0  # the latest tick's compute time and wake-up lateness (s)
         self._stop = StopRequest()
+        self._ctrl: Controller | None = None
 
     @property
     def overrun_ticks(self) -> set[int]:
@@ -151,6 +158,11 @@ class Executor:
         """
         return self._stop.request(reason, self.k)
 
+    def warm_up(self) -> None:
+        """Build the controller (its QP and distance field: several ticks of work) now, not at the first run."""
+        if self._ctrl is None:
+            self._ctrl = Controller(self.kin, self.robot.read_state().q, self.perception.latest(), self.cfg)
+
     # -- the loop --------------------------------------------------------------------------
 
     def run(self, plan: Plan) -> ExecutionResult:
@@ -167,7 +179,11 @@ class Executor:
         plan = bind_pixels(plan, scene)  # pixels name what the camera saw at the start, not a later view
         st = self.robot.read_state()
         self.measured = st
-        self.ctrl = Controller(self.kin, st.q, scene, cfg)
+        if self._ctrl is None:
+            self._ctrl = Controller(self.kin, st.q, scene, cfg)
+        else:  # later runs keep the QP and the distance field (built once: several ticks' worth of work)
+            self._ctrl.restart(st.q, scene)
+        self.ctrl = self._ctrl
         self.ctrl.inject = self.inject
         self.ctrl.gripper_width = st.gripper_width
         self.deadline = DeadlineMonitor(cfg.dt, cfg.paced, cfg.max_consecutive_misses, cfg.hard_bound)
@@ -175,7 +191,7 @@ class Executor:
         self.stale = StaleSensorMonitor(cfg.stale_ticks, cfg.stale_motion_speed)
         self.freshness = SceneFreshness(cfg.dt, cfg.scene_max_age)
         self.lost: LostObjectMonitor | None = None
-        self.clock = WallClock(cfg.dt) if cfg.paced else SimClock()
+        self.clock = self.pace if self.pace is not None else (WallClock(cfg.dt) if cfg.paced else SimClock())
         self.rec = Recorder()
         self.k, self._t_start, self._wall0 = 0, st.t, time.perf_counter()
         self.segment: Segment | None = None
@@ -185,7 +201,8 @@ class Executor:
         self._picked_at: tuple[int, dict[str, tuple[float, float, float]]] | None = None
         result = ExecutionResult(False, 0, recorder=self.rec)
         sym = initial_state(scene)
-        self.clock.start()
+        if self.pace is None:
+            self.clock.start()
         try:
             for i in range(len(plan.steps)):
                 scene = self._poll_scene(depends=True)
@@ -253,10 +270,26 @@ class Executor:
         self.ctrl.set_scene(scene)
         ref = self.ctrl.reference.state
         try:
-            return compile_step(plan, i, sym, scene, ref.p, ref.R, self.cfg.skills)
+            return self._off("compile", plan, i, sym, scene, ref.p, ref.R, self.cfg.skills)
         except (SkillError, NoFreeSpot, KeyError) as exc:
             detail = f"{why}: {exc}" if why else str(exc)
             raise _Stopped(Fault(FLT517_STEP_NOT_EXECUTABLE, self.k, {"step": float(i)}, detail)) from exc
+
+    def _off(self, job: str, *args: object) -> Any:
+        """Run ``job`` ("compile": :func:`compile_step`; "check": the pre-segment check) inline, or, with an
+        :attr:`offload`, in another process while the loop holds the arm still, one tick at a time (a stop
+        request, a fault or a stale scene during the wait stops as in any tick)."""
+        if self.offload is None:
+            return compile_step(*args) if job == "compile" else self.checker.check(*args)  # type: ignore[arg-type]
+        ticket = self.offload.submit(job, args)
+        while True:
+            done, value = self.offload.poll(ticket)
+            if done:
+                break
+            self._tick()
+        if isinstance(value, BaseException):
+            raise value
+        return value
 
     def _poll_scene(self, depends: bool) -> Scene:
         """Poll perception; a new scene object replaces the old one (FLT525 if it is too old while needed)."""
@@ -274,31 +307,35 @@ class Executor:
         """One period: controller, command, physics/pacing, measured state, hooks, checks.
 
         The tick's compute time (deadline rule, recorder) is the controller's
-        and the measured-state monitors', never the physics step or the pacing.
+        and the measured-state monitors', never the physics step or the pacing;
+        with ``cfg.cpu_time`` it is the loop thread's CPU time.
         """
         k, cfg, inj = self.k, self.cfg, self.inject
-        t0 = time.perf_counter()
+        now = time.thread_time if cfg.cpu_time else time.perf_counter
+        t0 = now()
         out = self.ctrl.tick(k)
-        self.last = out
+        self.last, self.commanded = out, out.command
         if out.fault is None:
             c = out.command
             self.robot.write_command(JointCommand(c.q, c.dq))
-        compute = time.perf_counter() - t0
+        compute = now() - t0
         injected = k in inj.overrun_ticks
         if injected and cfg.paced:
+            t_wall = time.perf_counter()
             time.sleep(2 * cfg.dt)
-            compute = time.perf_counter() - t0
-        late = self.clock.wait(k)
+            compute += time.perf_counter() - t_wall
+        late = self.last_lateness = self.clock.wait(k)
         self.rec.lateness.append(late)
         self.robot.step()
-        t1 = time.perf_counter()
+        t1 = now()
         meas = self.measured = self.robot.read_state()
         measured_fault = None
         if out.fault is None:  # the measured state against what was commanded (counted in the tick's compute time)
             measured_fault = (self.tracking.check(k, out.command.q, meas.q)
                               or self.stale.check(k, meas.q, out.command.dq, meas.t)
                               or (self.lost.check_width(k, meas.gripper_width) if self.lost is not None else None))
-        compute += time.perf_counter() - t1
+        compute += now() - t1
+        self.last_compute = compute
         seg = self.segment
         tcp = self.probe.tcp_position() if self.probe is not None else None
         st_t = k * cfg.dt
@@ -365,7 +402,7 @@ class Executor:
         self._check_stop_request()
         if seg.kind == "move":
             ref = self.ctrl.reference.state
-            pre = self.checker.check(seg, self.ctrl.state.q, self.ctrl.scene, self.ctrl.gripper_width, ref.p, ref.R)
+            pre = self._off("check", seg, self.ctrl.state.q, self.ctrl.scene, self.ctrl.gripper_width, ref.p, ref.R)
             if pre.q_goal is None:
                 raise _Stopped(Fault(FLT519_SEGMENT_UNREACHABLE, self.k, {"step": float(seg.step)}))
             if pre.blocked_by is not None:
@@ -459,15 +496,20 @@ class Executor:
         monitor = JointMonitor(cfg.dt)
         monitor.seed(self.ctrl.state.dq, self.ctrl.state.ddq)
         violations: list[Fault] = []
+        now = time.thread_time if cfg.cpu_time else time.perf_counter
         rest_for, limit = 0, self.k + int(10.0 / cfg.dt)
         while rest_for < int(hold / cfg.dt) and self.k < limit:
-            s = stop.step()
+            t0 = now()
+            s = self.commanded = stop.step()
             v = monitor.check(self.k, s.q, s.dq)
             if v is not None:
                 violations.append(v)
             self.robot.write_command(JointCommand(s.q, s.dq))
-            self.clock.wait(self.k)
+            self.last_compute = now() - t0
+            self.last_lateness = self.clock.wait(self.k)
             self.robot.step()
+            for hook in self.on_brake_tick:
+                hook(self.k)
             self.k += 1
             rest_for = rest_for + 1 if stop.at_rest else 0
         return stop.report(), violations

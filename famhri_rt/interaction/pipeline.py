@@ -34,6 +34,7 @@ did; a missing file or a broken interface does.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -73,11 +74,14 @@ class Interaction:
     execute: bool = True
     stages: list[Stage] = field(default_factory=list)
     memo: Memo = field(default_factory=Memo)
+    on_stage: Callable[[Stage], None] | None = None  # told of each stage as it ends (the daemon's event stream)
 
     def _timed(self, name: str, fn: Any, *args: Any, target: int | None = None) -> Any:
         t0 = time.perf_counter()
         out = fn(*args)
         self.stages.append(Stage(name, (time.perf_counter() - t0) * 1e3, target=target))
+        if self.on_stage is not None:
+            self.on_stage(self.stages[-1])
         return out
 
     def _split(self, frame_ms: float, detect_ms: float, target: int) -> None:

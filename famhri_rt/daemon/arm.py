@@ -1,0 +1,280 @@
+"""The daemon's handle on its control-loop process: start, supervise, run plans, stop, watch the ticks.
+
+:class:`Arm` starts two ``spawn``ed processes, the loop
+(:mod:`.loop_process`) and its job process (compiling and pre-segment checks),
+and three threads in the daemon:
+
+- the *reader* of the loop's messages (runs started and done, e-stop records,
+  scene rebuilds);
+- the *drain* of the tick ring every :data:`DRAIN_PERIOD` s: tick statistics
+  (:class:`~.tick_stats.TickStats`) and the traces of the running plan;
+- the *perception feed* every :data:`SCENE_PERIOD` s: the newest simulation
+  state copied into a private ``MjData``, its ground-truth scene published to
+  the loop through the :class:`~.shared.SceneSlot`. This is the simulation's
+  perception, done outside the loop as a camera pipeline would be.
+
+:meth:`sync` copies the newest simulation state into a replica world (same
+scenario and seed) that the interaction pipeline renders and judges from.
+:meth:`execute` sends a verified plan and blocks its caller until the run
+ends; the caller gets an :class:`~famhri_rt.executor.executor.ExecutionResult`
+whose recorder is rebuilt from the ring. :meth:`stop` posts a stop request
+(e-stop, cancel, shutdown) that the loop honours within 2 ticks.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing as mp
+import os
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from famhri_rt.executor.executor import ExecutionResult
+from famhri_rt.executor.recorder import Recorder
+
+from .shared import F_RUN, F_TRANSIT, SceneSlot, Snapshot, StopLatch, TickRing
+from .tick_stats import TickStats
+
+#: Seconds between two drains of the tick ring.
+DRAIN_PERIOD = 0.02
+#: Seconds between two published scenes (20 Hz, as a perception pipeline).
+SCENE_PERIOD = 0.05
+#: Seconds the loop may take to start (imports, world, first scene).
+START_TIMEOUT = 120.0
+
+
+class ArmError(RuntimeError):
+    """The loop process is not there or did not answer."""
+
+
+class Arm:
+    """See the module docstring. ``on_event(kind, payload)`` is told of runs, e-stops and tick statistics."""
+
+    def __init__(self, scenario: str, seed: int, on_event: Callable[[str, dict[str, Any]], None] | None = None,
+                 pin: bool = True) -> None:
+        import mujoco
+
+        from famhri_rt.sim.world import build_world
+
+        from . import loop_process
+
+        self.on_event = on_event or (lambda kind, payload: None)
+        self.scenario, self.seed = scenario, seed
+        self.replica = build_world(scenario, seed)
+        self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        size = mujoco.mj_stateSize(self.replica.model, self._spec)
+        ctx = mp.get_context("spawn")
+        self.ring, self.snapshot, self.slot, self.latch = TickRing(ctx), Snapshot(ctx, size), SceneSlot(ctx), StopLatch(ctx)
+        self.ring.attach()
+        self.snapshot.attach()
+        self._cmd, cmd_child = ctx.Pipe()
+        jobs_loop, jobs_worker = ctx.Pipe()
+        cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+        loop_cpu = cpus[-1] if pin and len(cpus) > 1 else None
+        other = set(cpus[:-1]) if loop_cpu is not None else None
+        self.jobs = ctx.Process(target=loop_process.jobs_main, args=(jobs_worker, None), name="famhri-jobs", daemon=True)
+        self.loop = ctx.Process(target=loop_process.main, name="famhri-loop", daemon=True,
+                                args=(scenario, seed, self.ring, self.snapshot, self.slot, self.latch, cmd_child,
+                                      jobs_loop, loop_cpu))
+        self.jobs.start()
+        self.loop.start()
+        if other:  # the daemon's threads and the job process keep off the loop's CPU
+            try:
+                os.sched_setaffinity(0, other)
+                os.sched_setaffinity(self.jobs.pid, other)  # type: ignore[arg-type]
+            except OSError:
+                pass
+        end = time.monotonic() + START_TIMEOUT
+        while not self._cmd.poll(0.2):
+            if not self.loop.is_alive() or time.monotonic() > end:
+                self._alive = False
+                self.close()
+                raise ArmError(f"the control loop did not start (exit code {self.loop.exitcode}); see its log above")
+        kind, info = self._cmd.recv()
+        self.info: dict[str, Any] = info
+        self.stats = TickStats()
+        self.estops: list[dict[str, Any]] = []
+        self.lost_rows = 0
+        self._lock = threading.Lock()
+        self._run_no = 0
+        self._run: dict[str, Any] | None = None  # the running plan's number, rows, result
+        self._scene_reply: dict[str, Any] | None = None
+        self._feed_state = np.zeros(size)
+        self._feed_world = dataclasses.replace(self.replica, data=mujoco.MjData(self.replica.model))
+        self.latest_scene: Any = None
+        self._alive = True
+        self._threads = [threading.Thread(target=f, name=n, daemon=True)
+                         for f, n in ((self._read, "arm-reader"), (self._drain, "arm-drain"), (self._feed, "arm-feed"))]
+        for t in self._threads:
+            t.start()
+
+    # -- what the daemon asks --------------------------------------------------------------
+
+    @property
+    def alive(self) -> bool:
+        """Whether the loop process runs."""
+        return self.loop.is_alive()
+
+    @property
+    def tick(self) -> int:
+        """Ticks the loop has run so far."""
+        return self.ring.head
+
+    @property
+    def busy(self) -> bool:
+        """Whether a plan runs."""
+        return self._run is not None
+
+    def stop(self, code: int) -> int:
+        """Post a stop request (:data:`~.shared.REASONS`); returns the loop tick it was received at."""
+        received = self.ring.head
+        self.latch.request(code, received)
+        return received
+
+    def sync(self, world: Any = None) -> Any:
+        """Copy the newest simulation state into ``world`` (the replica by default) and return it."""
+        import mujoco
+
+        w = self.replica if world is None else world
+        state = np.zeros_like(self._feed_state)
+        if self.snapshot.read(state):
+            mujoco.mj_setState(w.model, w.data, state, self._spec)
+            mujoco.mj_forward(w.model, w.data)
+        return w
+
+    def execute(self, plan: Any) -> ExecutionResult:
+        """Run a verified typed plan to its end or a safe stop; blocks the caller, never the loop."""
+        with self._lock:
+            if self._run is not None:
+                raise ArmError("a plan is already running")
+            self._run_no += 1
+            run = self._run = {"no": self._run_no, "rows": [], "done": threading.Event(), "summary": None}
+        self._cmd.send(("run", run["no"], plan))
+        while not run["done"].wait(0.5):
+            if not self.alive:
+                self._run = None
+                raise ArmError(f"the control loop exited (code {self.loop.exitcode}) during a run")
+        while self._drained < run["summary"]["last_tick"] - 1 and self.alive:  # the run's last rows
+            time.sleep(DRAIN_PERIOD)
+        self._run = None
+        return _result(run["summary"], run["rows"])
+
+    def reset_scene(self, scenario: str, seed: int, timeout: float = 120.0) -> str | None:
+        """Rebuild the simulation (idle only); returns the loop's error, or None."""
+        from famhri_rt.sim.world import build_world
+
+        if self._run is not None:
+            raise ArmError("a plan is running")
+        replica = build_world(scenario, seed)  # raises ValueError for an unknown scenario, before the loop is asked
+        self._scene_reply = None
+        self._cmd.send(("scene", scenario, seed))
+        end = time.monotonic() + timeout
+        while self._scene_reply is None and time.monotonic() < end and self.alive:
+            time.sleep(0.05)
+        reply = self._scene_reply
+        if reply is None:
+            raise ArmError("the control loop did not rebuild the scene")
+        if reply["error"] is None:
+            import mujoco
+
+            self.scenario, self.seed, self.replica = scenario, seed, replica
+            self._feed_world = dataclasses.replace(replica, data=mujoco.MjData(replica.model))
+            self.latest_scene = None
+        return reply["error"]
+
+    def close(self, timeout: float = 10.0) -> None:
+        """Stop the loop process (after a run's safe stop) and the job process."""
+        self._alive = False
+        try:
+            self._cmd.send(("quit",))
+        except (OSError, BrokenPipeError):
+            pass
+        for p in (self.loop, self.jobs):
+            p.join(timeout if p is self.loop else 1.0)
+            if p.is_alive():
+                p.terminate()
+                p.join(2.0)
+
+    # -- threads ---------------------------------------------------------------------------
+
+    def _read(self) -> None:
+        while self._alive:
+            try:
+                if not self._cmd.poll(0.2):
+                    continue
+                msg = self._cmd.recv()
+            except (EOFError, OSError):
+                return
+            kind = msg[0]
+            run = self._run
+            if kind == "done" and run is not None and run["no"] == msg[1]:
+                run["summary"] = msg[2]
+                run["done"].set()
+                self.on_event("run", {"run": msg[1], "done": True})
+            elif kind == "started":
+                self.on_event("run", {"run": msg[1], "started_tick": msg[2]})
+            elif kind == "estop":
+                self.estops.append(msg[1])
+                self.on_event("estop", msg[1])
+            elif kind == "scene":
+                self._scene_reply = {"scenario": msg[1], "seed": msg[2], "error": msg[3]}
+
+    _drained = 0
+
+    def _drain(self) -> None:
+        start, last_report = 0, time.monotonic()
+        while self._alive:
+            time.sleep(DRAIN_PERIOD)
+            rows, start, lost = self.ring.read_since(start)
+            self.lost_rows += lost
+            if len(rows):
+                self.stats.add(rows)
+                run = self._run
+                if run is not None:
+                    mine = rows[(rows[:, 4].astype(int) & F_RUN != 0) & (rows[:, 5] == run["no"])]
+                    if len(mine):
+                        run["rows"].append(mine)
+                self._drained = int(rows[-1, 0])
+            if time.monotonic() - last_report >= 1.0:
+                last_report = time.monotonic()
+                self.on_event("ticks", self.stats.window())
+
+    def _feed(self) -> None:
+        import mujoco
+
+        from famhri_rt.sim.executor_channels import SimChannels
+
+        while self._alive:
+            t0 = time.monotonic()
+            world = self._feed_world
+            if self.snapshot.read(self._feed_state):
+                mujoco.mj_setState(world.model, world.data, self._feed_state, self._spec)
+                mujoco.mj_forward(world.model, world.data)
+                scene = SimChannels(world).latest()
+                self.slot.put(scene)
+                self.latest_scene = scene
+            time.sleep(max(0.0, SCENE_PERIOD - (time.monotonic() - t0)))
+
+
+def _result(summary: dict[str, Any], chunks: list[np.ndarray]) -> ExecutionResult:
+    """An :class:`ExecutionResult` from the loop's summary and the run's tick rows."""
+    if "error" in summary:
+        raise ArmError(f"the control loop failed during the run: {summary['error']}")
+    rows = np.concatenate(chunks) if chunks else np.empty((0, 26))
+    rec = Recorder()
+    rec.compute = rows[:, 3].tolist()
+    rec.lateness = rows[:, 2].tolist()
+    transit = (rows[:, 4].astype(int) & F_TRANSIT) != 0
+    rec.tracking = np.linalg.norm(rows[transit, 20:23] - rows[transit, 23:26], axis=1).tolist()
+    every = rows[:: rec.every]
+    rec.t = (every[:, 1] - (rows[0, 1] if len(rows) else 0.0)).tolist()
+    rec.q, rec.dq = list(every[:, 6:13]), list(every[:, 13:20])
+    rec.tcp, rec.ref = list(every[:, 20:23]), list(every[:, 23:26])
+    return ExecutionResult(completed=summary["completed"], steps_done=summary["steps_done"], faults=summary["faults"],
+                           stop=summary["stop"], stop_violations=summary["stop_violations"],
+                           missed_deadlines=summary["missed_deadlines"], duration_s=summary["duration_s"],
+                           wall_s=summary["wall_s"], recorder=rec)

@@ -1,0 +1,334 @@
+"""The control-loop process: the executor's 1 kHz loop on the wall clock, for the daemon's whole life.
+
+The daemon starts this process (:func:`main`, ``spawn``ed) and supervises it.
+It owns the simulated world (MuJoCo stands in for the arm's hardware) and one
+:class:`~famhri_rt.executor.executor.Executor` and does nothing but ticks:
+
+- **idle** between plans: hold the last commanded joint position (zero
+  velocity), step the physics in lockstep, pace to the wall clock;
+- **a run**: :meth:`Executor.run` on a verified plan sent by the daemon; its
+  slow work (compiling a step, the pre-segment IK and swept-mesh checks) goes
+  to the job process through :class:`~famhri_rt.executor.offload.PipeOffload`
+  while the arm holds still; perception is the newest scene the daemon
+  publishes (:class:`~.shared.SceneSlot`), computed there from a copy of the
+  simulation state, never here.
+
+One clock (:class:`LoopClock`) paces idle and run ticks alike, so time spent
+between two ticks anywhere (a run's set-up included) shows as wake-up
+lateness. Every tick writes a row to the :class:`~.shared.TickRing` and, every
+:data:`SNAPSHOT_PERIOD` ticks, the simulation state to the
+:class:`~.shared.Snapshot`. Every tick reads the :class:`~.shared.StopLatch`: a
+new request goes to :meth:`Executor.request_stop` (honoured within 2 ticks),
+and the loop reports the tick the brake started (idle: the arm is already at
+rest, the request is honoured on the tick it is seen).
+
+Messages on the command pipe, daemon to loop: ``("run", run_no, plan)``,
+``("scene", scenario, seed)``, ``("quit",)``; loop to daemon: ``("ready",
+info)``, ``("started", run_no, tick)``, ``("done", run_no, summary)``,
+``("estop", record)``, ``("scene", scenario, seed, error)``.
+
+Python's cyclic garbage collector is off in this process: a full collection
+stops the interpreter for milliseconds, which once cost a 7.4 ms tick
+(FLT510). The objects made at start are frozen out of the collector, and the
+idle loop collects the young generation every :data:`GC_PERIOD` ticks; the
+per-tick objects are freed by reference counting as before.
+
+The process asks the kernel to kill it when the daemon dies
+(``PR_SET_PDEATHSIG``), tries ``SCHED_FIFO`` and falls back to a lower nice
+value, and pins itself to the last CPU when the daemon asks for it.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import gc
+import os
+import signal
+import time
+from multiprocessing.connection import Connection
+from typing import Any
+
+import numpy as np
+
+from .shared import F_BRAKE, F_POUR, F_RUN, F_TRANSIT, REASONS, WIDTH, SceneSlot, Snapshot, StopLatch, TickRing
+
+#: Ticks between two published simulation states (10 ms).
+SNAPSHOT_PERIOD = 10
+#: Priority asked for under SCHED_FIFO.
+FIFO_PRIORITY = 20
+#: Nice value asked for when SCHED_FIFO is refused.
+NICE = -10
+#: Idle ticks between two collections of the young generation (the loop runs with the collector off).
+GC_PERIOD = 500
+
+
+class LoopClock:
+    """Wall-clock pacing with its own tick counter: :meth:`wait` sleeps until ``t0 + (n + 1) dt``.
+
+    The executor's ``wait(k)`` interface; ``k`` is ignored, so idle and run
+    ticks share one time line. A wake-up past its deadline is late by the
+    difference (s); the next deadline stays on the grid (no drift). A wake-up
+    more than a whole period late moves the grid by the periods it missed
+    (they are gone, as a dropped packet to the arm is), instead of running
+    them back to back: one stall counts as one missed deadline.
+    """
+
+    paced = True
+
+    def __init__(self, dt: float) -> None:
+        self.dt = dt
+        self.start()
+
+    def start(self) -> None:
+        """Restart the time line now (after a scene rebuild)."""
+        self.t0, self.n = time.perf_counter(), 0
+
+    def wait(self, k: int = 0) -> float:
+        """Wait for the next period; returns the wake-up lateness (s)."""
+        self.n += 1
+        deadline = self.t0 + self.n * self.dt
+        remaining = deadline - time.perf_counter()
+        if remaining > 2e-4:
+            time.sleep(remaining - 1.5e-4)
+        while time.perf_counter() < deadline:
+            pass
+        late = max(0.0, time.perf_counter() - deadline)
+        if late > self.dt:
+            self.t0 += (late // self.dt) * self.dt
+        return late
+
+
+class LoopChannels:
+    """The executor's channels in the loop: scenes from the daemon, contacts and the TCP from the world."""
+
+    def __init__(self, slot: SceneSlot, sim: Any) -> None:
+        self.slot, self.sim = slot, sim
+        self._first = sim.latest()  # until the daemon publishes (computed once, before the loop starts)
+
+    def latest(self) -> Any:
+        """The newest scene the daemon published."""
+        scene = self.slot.get()
+        return self._first if scene is None else scene
+
+    def contacts(self) -> list[Any]:
+        """Contact pairs of the world now."""
+        return self.sim.contacts()
+
+    def tcp_position(self) -> np.ndarray:
+        """The world's TCP site (m)."""
+        return self.sim.tcp_position()
+
+
+def scheduling(pin_cpu: int | None) -> dict[str, Any]:
+    """Ask for real-time scheduling (``SCHED_FIFO``, else a lower nice value) and optionally pin to a CPU;
+    returns what was granted (every refusal is recorded, never raised)."""
+    got: dict[str, Any] = {"policy": "SCHED_OTHER", "nice": os.nice(0), "cpu": None}
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(FIFO_PRIORITY))
+        got["policy"] = f"SCHED_FIFO/{FIFO_PRIORITY}"
+    except (PermissionError, OSError, AttributeError) as exc:
+        got["fifo_refused"] = str(exc)
+        try:
+            got["nice"] = os.nice(NICE - os.nice(0))
+        except (PermissionError, OSError) as exc2:
+            got["nice_refused"] = str(exc2)
+    if pin_cpu is not None:
+        try:
+            os.sched_setaffinity(0, {pin_cpu})
+            got["cpu"] = pin_cpu
+        except (OSError, AttributeError) as exc:
+            got["pin_refused"] = str(exc)
+    return got
+
+
+def _die_with_parent() -> None:
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
+
+
+class ArmLoop:
+    """The loop: world, executor, idle ticks and runs (see the module docstring)."""
+
+    def __init__(self, scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: SceneSlot,
+                 latch: StopLatch, cmd: Connection, jobs: Connection) -> None:
+        self.ring, self.snapshot, self.slot, self.latch, self.cmd, self.jobs = ring, snapshot, slot, latch, cmd, jobs
+        ring.attach()
+        snapshot.attach()
+        self.row = np.zeros(WIDTH)
+        self.run_no = 0
+        self.tick = 0
+        self.seen_stop = latch.read()[0]
+        self.pending_estop: dict[str, Any] | None = None
+        self.build(scenario, seed)
+
+    def build(self, scenario: str, seed: int) -> None:
+        """A new world, robot backend and executor (between ticks: the clock restarts after it)."""
+        import mujoco
+
+        from famhri_rt.executor.config import ExecutorConfig
+        from famhri_rt.executor.executor import Executor
+        from famhri_rt.executor.offload import PipeOffload
+        from famhri_rt.robot import JointCommand
+        from famhri_rt.sim.backend import MujocoPanda
+        from famhri_rt.sim.executor_channels import SimChannels
+        from famhri_rt.sim.world import build_world
+
+        self.world = build_world(scenario, seed)
+        self.robot = MujocoPanda(self.world)
+        self.channels = LoopChannels(self.slot, SimChannels(self.world))
+        self.clock = LoopClock(self.robot.dt)
+        ex = self.executor = Executor(self.robot, self.channels, self.channels, self.channels, ExecutorConfig(paced=True, cpu_time=True))
+        ex.offload, ex.pace = PipeOffload(self.jobs), self.clock
+        ex.on_tick.append(self._run_tick)
+        ex.on_brake_tick.append(self._brake_tick)
+        ex.warm_up()
+        self.hold = JointCommand(self.robot.read_state().q, np.zeros(7))
+        self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self._state = np.zeros(mujoco.mj_stateSize(self.world.model, self._spec))
+        self._mj = mujoco
+        self.scenario, self.seed = scenario, seed
+        self._publish_state()
+
+    # -- per tick ----------------------------------------------------------------------------
+
+    def _publish_state(self) -> None:
+        self._mj.mj_getState(self.world.model, self.world.data, self._state, self._spec)
+        self.snapshot.write(self._state)
+
+    def _row(self, flags: int, q: np.ndarray, dq: np.ndarray, ref: np.ndarray, lateness: float, compute: float) -> None:
+        r, d = self.row, self.world.data
+        r[0], r[1], r[2], r[3], r[4], r[5] = self.tick, d.time, lateness, compute, flags, self.run_no
+        r[6:13], r[13:20] = q, dq
+        r[20:23] = d.site_xpos[self.world.robot.tcp_site]
+        r[23:26] = ref
+        self.ring.write(r)
+        self.tick += 1
+        if self.tick % SNAPSHOT_PERIOD == 0:
+            self._publish_state()
+
+    def _check_latch(self, running: bool) -> None:
+        n, code, received = self.latch.read()
+        if n == self.seen_stop:
+            return
+        self.seen_stop = n
+        record = {"number": n, "reason": REASONS.get(code, "stop"), "received_tick": received, "seen_tick": self.tick}
+        if running and self.executor.request_stop(record["reason"]):
+            self.pending_estop = record  # the brake's first tick completes it
+        else:
+            self._report_stop(record, self.tick)
+
+    def _report_stop(self, record: dict[str, Any], brake_tick: int) -> None:
+        record.update(brake_tick=brake_tick, ticks=brake_tick - record["received_tick"])
+        self.cmd.send(("estop", record))
+
+    def _run_tick(self, k: int) -> None:
+        ex = self.executor
+        seg = ex.segment
+        flags = F_RUN | (F_POUR if seg is not None and seg.name.startswith("pour") else 0) \
+            | (F_TRANSIT if seg is not None and seg.transit else 0)
+        c = ex.commanded
+        self._row(flags, c.q, c.dq, ex.last.reference.p, ex.last_lateness, ex.last_compute)
+        self._check_latch(True)
+
+    def _brake_tick(self, k: int) -> None:
+        ex = self.executor
+        c = ex.commanded
+        if self.pending_estop is not None:
+            self._report_stop(self.pending_estop, self.tick)
+            self.pending_estop = None
+        ref = ex.last.reference.p if hasattr(ex, "last") else self.row[23:26].copy()
+        self._row(F_RUN | F_BRAKE, c.q, c.dq, ref,
+                  ex.last_lateness, ex.last_compute)
+        self._check_latch(True)  # later requests change nothing (the arm is stopping) but are answered
+
+    def _idle_tick(self) -> None:
+        t0 = time.thread_time()
+        self.robot.write_command(self.hold)
+        self._check_latch(False)
+        compute = time.thread_time() - t0
+        late = self.clock.wait()
+        self.robot.step()
+        self._row(0, self.hold.q, self.hold.dq, self.row[23:26].copy(), late, compute)
+
+    # -- the loop ----------------------------------------------------------------------------
+
+    def serve(self) -> None:
+        """Tick until told to quit."""
+        from famhri_rt.robot import JointCommand
+
+        gc.collect()
+        gc.freeze()  # what exists now is never scanned again
+        gc.disable()  # no collection inside a tick: only the idle loop collects, the young generation, now and then
+        self.clock.start()
+        while True:
+            self._idle_tick()
+            if self.tick % GC_PERIOD == 0:
+                gc.collect(0)
+            if not self.cmd.poll():
+                continue
+            msg = self.cmd.recv()
+            if msg[0] == "quit":
+                return
+            if msg[0] == "run":
+                self.run_no = int(msg[1])
+                self.cmd.send(("started", self.run_no, self.tick))
+                try:
+                    summary = _summary(self.executor.run(msg[2]), self.executor, self.tick)
+                except Exception as exc:  # a bug, not a fault: report it and keep holding the arm
+                    summary = {"error": f"{type(exc).__name__}: {exc}", "last_tick": self.tick}
+                commanded = getattr(self.executor, "commanded", None)
+                if commanded is not None:
+                    self.hold = JointCommand(np.array(commanded.q), np.zeros(7))
+                if self.pending_estop is not None:  # the run ended (fault or completion) before the brake began
+                    self._report_stop(self.pending_estop, self.tick)
+                    self.pending_estop = None
+                self.cmd.send(("done", self.run_no, summary))
+                self.run_no = 0
+            elif msg[0] == "scene":
+                error = None
+                try:
+                    self.build(msg[1], int(msg[2]))
+                except (ValueError, KeyError) as exc:
+                    error = str(exc)
+                self.clock.start()
+                self.cmd.send(("scene", self.scenario, self.seed, error))
+
+
+def _summary(result: Any, ex: Any, tick: int) -> dict[str, Any]:
+    """What the daemon needs of a run (small: the per-tick traces come through the ring)."""
+    return {"completed": result.completed, "steps_done": result.steps_done, "faults": result.faults,
+            "stop": result.stop, "stop_violations": result.stop_violations,
+            "missed_deadlines": result.missed_deadlines, "duration_s": result.duration_s, "wall_s": result.wall_s,
+            "retargeted": list(ex.retargeted), "unplanned_contact": ex.unplanned_contact, "blocked_by": ex.blocked_by,
+            "last_tick": tick}
+
+
+def main(scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: StopLatch,
+         cmd: Connection, jobs: Connection, pin_cpu: int | None) -> None:
+    """Entry point of the loop process."""
+    _die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the daemon decides when the loop stops
+    sched = scheduling(pin_cpu)
+    loop = ArmLoop(scenario, seed, ring, snapshot, slot, latch, cmd, jobs)
+    cmd.send(("ready", {"scheduling": sched, "pid": os.getpid(), "scenario": scenario, "seed": seed}))
+    try:
+        loop.serve()
+    except (EOFError, BrokenPipeError, KeyboardInterrupt):
+        pass
+
+
+def jobs_main(conn: Connection, pin_cpu: int | None) -> None:
+    """Entry point of the job process (compiling and pre-segment checks for the loop)."""
+    from famhri_rt.executor.offload import serve_jobs
+
+    _die_with_parent()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if pin_cpu is not None:
+        try:
+            os.sched_setaffinity(0, {pin_cpu})
+        except OSError:
+            pass
+    serve_jobs(conn)

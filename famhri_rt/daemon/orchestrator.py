@@ -1,0 +1,388 @@
+"""The daemon's orchestrator: one interaction or plan at a time on the arm, its state, questions and stops.
+
+States (``GET /status``): ``stopped`` (e-stopped, until a reset), ``confirming``
+(a question waits for its answer), ``executing`` (a plan runs on the arm),
+``interacting`` (an interaction runs its other stages), ``idle``.
+
+- An interaction runs in its own thread through the one pipeline
+  (:func:`famhri_rt.trial.run_trial` with a :class:`~famhri_rt.trial.Robot`
+  on the daemon's arm): the synthetic user speaks and looks in the replica
+  world, the pipeline fuses, aligns, confirms, plans and executes on the loop.
+  Answers come from the synthetic user, or, with ``answers: "api"``, from
+  ``POST /interactions/{id}/confirm`` (:class:`ApiConfirmer`; 30 s without
+  an answer counts as no). Its episode goes to the episodes folder.
+- A plan (``POST /plans``) is linted against the scene now
+  (:func:`famhri_rt.dsl.analysis.analyse`, kinematic pass included) and, if it
+  verifies, runs in its own thread.
+- E-stop, cancel and shutdown all post a stop request to the loop
+  (:meth:`Arm.stop`, honoured within 2 ticks through
+  ``Executor.request_stop``); a cancel or e-stop also ends the interaction at
+  its next stage or question (:class:`Cancelled`).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import os
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from famhri_rt.interaction.outcome import Stage
+
+from .arm import Arm, ArmError
+from .events import EventBus
+from .remote_cell import RemoteCell
+
+#: Seconds a question waits for its answer through the API (then it counts as no).
+QUESTION_TIMEOUT_S = 30.0
+
+
+class Conflict(Exception):
+    """The request cannot be served in the daemon's state (HTTP 409)."""
+
+
+class NotFound(Exception):
+    """No such interaction, run or episode (HTTP 404)."""
+
+
+class Cancelled(Exception):
+    """The interaction was cancelled or the arm e-stopped; raised at its next stage, plan or question."""
+
+
+@dataclass
+class Job:
+    """One interaction or plan run: what was asked, where it stands, what came out."""
+
+    id: str
+    kind: str  # "interaction" | "run"
+    request: dict[str, Any]
+    state: str = "queued"
+    done: bool = False
+    result: dict[str, Any] | None = None
+    error: str | None = None
+    question: dict[str, Any] | None = None
+    cancelled: bool = False
+    stages: list[dict[str, Any]] = field(default_factory=list)
+    _answer: threading.Event = field(default_factory=threading.Event, repr=False)
+    _given: bool | None = field(default=None, repr=False)
+
+    def check(self) -> None:
+        """Raise :class:`Cancelled` once the job was cancelled."""
+        if self.cancelled:
+            raise Cancelled(self.id)
+
+    def to_json(self) -> dict[str, Any]:
+        """The job's public view (the interaction's ``famhri interact --json`` object once it ended)."""
+        return {**(self.result or {}), "id": self.id, "state": self.state, "done": self.done, "question": self.question,
+                "error": self.error, **({} if self.result else {"stages": self.stages})}
+
+
+class ApiConfirmer:
+    """A :class:`~famhri_rt.interaction.interfaces.Confirmer` answered through the API."""
+
+    def __init__(self, job: Job, orchestrator: Orchestrator, timeout_s: float = QUESTION_TIMEOUT_S) -> None:
+        self.job, self.orch, self.timeout_s = job, orchestrator, timeout_s
+
+    def ask(self, question: str, object_id: str | None, timeout_s: float, target: int | None = None) -> bool | None:
+        """Publish the question, wait for ``POST .../confirm`` (``QUESTION_TIMEOUT_S``); None when none came."""
+        job = self.job
+        job.check()
+        job._answer.clear()
+        job._given = None
+        job.question = {"text": question, "object": object_id, "target": target}
+        job.state = "confirming"
+        self.orch.publish("question", {"interaction": job.id, **job.question})
+        answered = job._answer.wait(self.timeout_s)
+        job.question = None
+        job.state = "running"
+        job.check()
+        self.orch.publish("answer", {"interaction": job.id, "object": object_id,
+                                     "answer": job._given if answered else None})
+        return job._given if answered else None
+
+
+class TellingConfirmer:
+    """The synthetic user's answers, each question and answer also published on the event stream."""
+
+    def __init__(self, inner: Any, job: Job, orchestrator: Orchestrator) -> None:
+        self.inner, self.job, self.orch = inner, job, orchestrator
+
+    def ask(self, question: str, object_id: str | None, timeout_s: float, target: int | None = None) -> bool | None:
+        """Ask the synthetic user (see :class:`~famhri_rt.sim.user.confirmer.SimConfirmer`)."""
+        self.job.check()
+        self.orch.publish("question", {"interaction": self.job.id, "text": question, "object": object_id,
+                                       "target": target})
+        answer = self.inner.ask(question, object_id, timeout_s, target)
+        self.orch.publish("answer", {"interaction": self.job.id, "object": object_id, "answer": answer})
+        return answer
+
+
+class Orchestrator:
+    """See the module docstring."""
+
+    def __init__(self, arm: Arm, agents: Any, episodes: Path, bus: EventBus) -> None:
+        self.arm, self.agents, self.episodes, self.bus = arm, agents, Path(episodes), bus
+        self.jobs: dict[str, Job] = {}
+        self.current: Job | None = None
+        self.estopped = False
+        self.last_fault: dict[str, Any] | None = None
+        self._ids = itertools.count(1)
+        self._lock = threading.Lock()
+        self._state = "idle"
+        self.started = time.monotonic()
+
+    # -- state -------------------------------------------------------------------------------
+
+    @property
+    def state(self) -> str:
+        """``stopped``, ``confirming``, ``executing``, ``interacting`` or ``idle``."""
+        if self.estopped:
+            return "stopped"
+        job = self.current
+        if job is not None and job.question is not None:
+            return "confirming"
+        if self.arm.busy:
+            return "executing"
+        if job is not None and job.kind == "interaction":
+            return "interacting"
+        return "idle"
+
+    def publish(self, kind: str, payload: dict[str, Any]) -> None:
+        """Put an event on the stream, and a ``state`` event when the state changed."""
+        self.bus.publish(kind, payload)
+        self._state_changed()
+
+    def _state_changed(self) -> None:
+        s = self.state
+        if s != self._state:
+            self._state = s
+            self.bus.publish("state", {"state": s, "interaction": self.current.id if self.current else None})
+
+    def status(self) -> dict[str, Any]:
+        """``GET /status``."""
+        job = self.current
+        return {"state": self.state, "estopped": self.estopped,
+                "interaction": job.id if job is not None and job.kind == "interaction" else None,
+                "run": job.id if job is not None and job.kind == "run" else None,
+                "scenario": self.arm.scenario, "seed": self.arm.seed, "tick": self.arm.tick, "loop_alive": self.arm.alive,
+                "loop_pid": self.arm.loop.pid, "pid": os.getpid(), "uptime_s": round(time.monotonic() - self.started, 3),
+                "ticks": self.arm.stats.summary(), "last_fault": self.last_fault, "estops": self.arm.estops[-50:],
+                "scheduling": self.arm.info.get("scheduling"), "lost_tick_rows": self.arm.lost_rows}
+
+    # -- starting work -----------------------------------------------------------------------
+
+    def _claim(self, kind: str, request: dict[str, Any]) -> Job:
+        with self._lock:
+            if self.estopped:
+                raise Conflict("the arm is e-stopped: POST /reset first")
+            if not self.arm.alive:
+                raise Conflict("the control loop is not running")
+            if self.current is not None or self.arm.busy:
+                raise Conflict(f"busy with {self.current.kind if self.current else 'a plan'} "
+                               f"{self.current.id if self.current else ''}".strip())
+            prefix = "i" if kind == "interaction" else "r"
+            job = Job(f"{prefix}{next(self._ids)}", kind, request)
+            self.jobs[job.id] = job
+            self.current = job
+        return job
+
+    def start_interaction(self, request: dict[str, Any]) -> Job:
+        """Start one interaction (a synthetic user's ``say``/``look``, or an episode's recorded command)."""
+        spec = self._trial_spec(request)
+        job = self._claim("interaction", request)
+        threading.Thread(target=self._interact, args=(job, spec), name=f"interaction-{job.id}", daemon=True).start()
+        self.publish("interaction", {"id": job.id, "started": True, "say": spec.say})
+        return job
+
+    def _trial_spec(self, request: dict[str, Any]) -> Any:
+        """The trial of a request; ``ValueError`` naming the field for a look the scene does not have."""
+        from famhri_rt.trial import TrialSpec, check_looks, parse_look
+
+        if request.get("recording"):
+            from famhri_rt.replay.episode_files import load_episode
+
+            ep = load_episode(request["recording"])
+            if (ep.scenario, ep.seed) != (self.arm.scenario, self.arm.seed):
+                raise Conflict(f"the episode ran in {ep.scenario} seed {ep.seed}; the daemon's scene is "
+                               f"{self.arm.scenario} seed {self.arm.seed} (POST /scene/reset first)")
+            say, looks = str(ep.user["say"]), [x if isinstance(x, str) else tuple(x) for x in ep.user["looks"]]
+            user_seed = int(ep.user.get("user_seed", 0) or 0)
+        else:
+            say, user_seed = request["say"], int(request.get("user_seed", 0))
+            looks = []
+            for k, text in enumerate(request["look"]):
+                try:
+                    looks.append(parse_look(text))
+                except ValueError as exc:
+                    raise ValueError(f"look.{k}: {exc}") from None
+        if not looks:
+            raise ValueError("look: give one look per target of the command")
+        from famhri_rt.sim.executor_channels import SimChannels
+
+        check_looks(looks, SimChannels(self.arm.replica).latest().ids)
+        return TrialSpec(self.arm.scenario, self.arm.seed, say, looks, user_seed=user_seed)
+
+    def _interact(self, job: Job, spec: Any) -> None:
+        from famhri_rt.sim.user.confirmer import SimConfirmer
+        from famhri_rt.trial import Robot, run_trial
+
+        job.state = "running"
+        api = job.request.get("answers") == "api"
+
+        def stage(s: Stage) -> None:
+            item = {"name": s.name, "ms": round(s.ms, 2), **({"target": s.target} if s.target is not None else {})}
+            job.stages.append(item)
+            self.publish("stage", {"interaction": job.id, **item})
+            job.check()
+
+        world = self.arm.replica
+        confirmer = ApiConfirmer(job, self) if api else TellingConfirmer(
+            SimConfirmer(spec.looks, hover=lambda: world.tcp_pose()[0]), job, self)
+        robot = Robot(world=world, sync=self.arm.sync, confirmer=confirmer, on_stage=stage,
+                      cell=lambda frames: RemoteCell(self.arm, frames, check=job.check, on_run=self._ran))
+        try:
+            result = run_trial(spec, self.agents, out_dir=self.episodes, robot=robot)
+            job.result = result.to_json()
+            job.state = "done"
+        except Cancelled:
+            job.state = "cancelled"
+        except (ValueError, ArmError) as exc:
+            job.state, job.error = "failed", str(exc)
+        except Exception as exc:  # a broken part must not take the daemon down: report it
+            job.state, job.error = "failed", f"{type(exc).__name__}: {exc}"
+        finally:
+            self._end(job)
+
+    def submit_plan(self, text: str) -> dict[str, Any]:
+        """Lint ``text`` against the scene now; run it when it verifies (``POST /plans``)."""
+        from famhri_rt.dsl.analysis import analyse
+        from famhri_rt.sim.executor_channels import SimChannels
+
+        if self.estopped:
+            raise Conflict("the arm is e-stopped: POST /reset first")
+        if self.current is not None or self.arm.busy:
+            raise Conflict("busy")
+        scene = SimChannels(self.arm.sync()).latest()
+        result = analyse(text, scene)
+        if not result.ok or result.plan is None:
+            return {"verified": False, "diagnostics": [d.as_dict() for d in result.diagnostics]}
+        job = self._claim("run", {"plan": json.loads(text)})
+        threading.Thread(target=self._run_plan, args=(job, result.plan), name=f"run-{job.id}", daemon=True).start()
+        return {"verified": True, "run": job.id,
+                "diagnostics": [d.as_dict() for d in result.diagnostics]}
+
+    def _run_plan(self, job: Job, plan: Any) -> None:
+        job.state = "running"
+        self.publish("run", {"id": job.id, "started": True})
+        try:
+            run = self.arm.execute(plan)
+            self.arm.sync()
+            self._ran(run)
+            job.result = {"state": "completed" if run.completed else "stopped", "steps_done": run.steps_done,
+                          "steps": len(plan.steps), "faults": [_fault(f) for f in run.faults],
+                          "stop_violations": [_fault(f) for f in run.stop_violations],
+                          "metrics": run.metrics}
+            job.state = job.result["state"]
+        except ArmError as exc:
+            job.state, job.error = "failed", str(exc)
+        finally:
+            self._end(job)
+
+    def _ran(self, run: Any) -> None:
+        if run.faults:
+            self.last_fault = _fault(run.faults[0])
+            self.publish("fault", self.last_fault)
+
+    def _end(self, job: Job) -> None:
+        job.done = True
+        job.question = None
+        with self._lock:
+            if self.current is job:
+                self.current = None
+        self.publish(job.kind, {"id": job.id, "done": True, "state": job.state, "error": job.error})
+
+    # -- answering, stopping -----------------------------------------------------------------
+
+    def job(self, job_id: str, kind: str) -> Job:
+        """The job ``job_id`` of ``kind`` (:class:`NotFound` otherwise)."""
+        job = self.jobs.get(job_id)
+        if job is None or job.kind != kind:
+            raise NotFound(f"no {kind} {job_id!r}")
+        return job
+
+    def confirm(self, job_id: str, answer: bool) -> None:
+        """The answer to the interaction's pending question."""
+        job = self.job(job_id, "interaction")
+        if job.question is None:
+            raise Conflict(f"interaction {job_id} has no pending question")
+        job._given = answer
+        job._answer.set()
+
+    def cancel(self, job_id: str) -> dict[str, Any]:
+        """Cancel an interaction: the arm brakes to rest if it moves, the interaction ends."""
+        job = self.job(job_id, "interaction")
+        if job.done:
+            return {"cancelled": False, "state": job.state}
+        job.cancelled = True
+        job._answer.set()
+        received = self.arm.stop(2) if self.arm.busy else None
+        return {"cancelled": True, "received_tick": received}
+
+    def estop(self) -> dict[str, Any]:
+        """E-stop: the loop starts the safe stop within 2 ticks; work is refused until :meth:`reset`."""
+        received = self.arm.stop(1)
+        self.estopped = True
+        job = self.current
+        if job is not None:
+            job.cancelled = True
+            job._answer.set()
+        self.publish("estop", {"received_tick": received})
+        return {"estopped": True, "received_tick": received}
+
+    def reset(self) -> dict[str, Any]:
+        """Clear the e-stop once the arm is at rest (no plan running)."""
+        end = time.monotonic() + 2.0
+        while self.arm.busy and time.monotonic() < end:
+            time.sleep(0.01)
+        if self.arm.busy:
+            raise Conflict("the arm is still stopping")
+        if not self.arm.alive:
+            raise Conflict("the control loop is not running; restart the daemon")
+        self.estopped = False
+        self._state_changed()
+        return {"estopped": False}
+
+    def reset_scene(self, scenario: str | None, seed: int | None) -> dict[str, Any]:
+        """Rebuild the simulation (idle only)."""
+        if self.current is not None or self.arm.busy:
+            raise Conflict("busy")
+        error = self.arm.reset_scene(scenario or self.arm.scenario, self.arm.seed if seed is None else int(seed))
+        if error:
+            raise ValueError(error)
+        return {"scenario": self.arm.scenario, "seed": self.arm.seed}
+
+    def shutdown(self, timeout: float = 15.0) -> str | None:
+        """Stop the arm safely, end the interaction, stop the loop; returns what became of the work that ran."""
+        job = self.current
+        if job is not None:
+            job.cancelled = True
+            job._answer.set()
+        if self.arm.busy:
+            self.arm.stop(3)
+        end = time.monotonic() + timeout
+        while (self.arm.busy or self.current is not None) and time.monotonic() < end:
+            time.sleep(0.02)
+        self.arm.close()
+        if job is None:
+            return None
+        faults = (job.result or {}).get("faults") or []
+        codes = ", ".join(f"{f['code']} {f['detail']}".strip() for f in faults if isinstance(f, dict))
+        return f"{job.kind} {job.id} ended {job.state}" + (f" ({codes})" if codes else "")
+
+
+def _fault(f: Any) -> dict[str, Any]:
+    return {"code": f.code, "tick": f.tick, "values": f.values, "detail": f.detail}
