@@ -221,7 +221,7 @@ def create_app(orch: Orchestrator, token: str | None = None) -> FastAPI:
     @app.get("/runs/{job_id}")
     async def run(job_id: str) -> dict[str, Any]:
         """A plan run's progress and report (faults, metrics)."""
-        return orch.job(job_id, "run").to_json()
+        return orch.job(job_id, "run").to_json(step=orch.arm.step)
 
     @app.post("/estop")
     async def estop() -> dict[str, Any]:

@@ -36,7 +36,7 @@ import numpy as np
 from famhri_rt.executor.executor import ExecutionResult
 from famhri_rt.executor.recorder import Recorder
 
-from .shared import F_RUN, F_TRANSIT, SceneSlot, Snapshot, StopLatch, TickRing
+from .shared import F_RUN, F_TRANSIT, STEP_SHIFT, SceneSlot, Snapshot, StopLatch, TickRing
 from .tick_stats import TickStats
 
 #: Seconds between two drains of the tick ring.
@@ -125,6 +125,12 @@ class Arm:
         return self.ring.head
 
     @property
+    def step(self) -> int | None:
+        """The step the running plan is at (0-based), None when no plan runs."""
+        run = self._run
+        return None if run is None else int(run["step"])
+
+    @property
     def busy(self) -> bool:
         """Whether a plan runs."""
         return self._run is not None
@@ -152,7 +158,7 @@ class Arm:
             if self._run is not None:
                 raise ArmError("a plan is already running")
             self._run_no += 1
-            run = self._run = {"no": self._run_no, "rows": [], "done": threading.Event(), "summary": None}
+            run = self._run = {"no": self._run_no, "rows": [], "done": threading.Event(), "summary": None, "step": 0}
         self._cmd.send(("run", run["no"], plan))
         while not run["done"].wait(0.5):
             if not self.alive:
@@ -238,6 +244,7 @@ class Arm:
                     mine = rows[(rows[:, 4].astype(int) & F_RUN != 0) & (rows[:, 5] == run["no"])]
                     if len(mine):
                         run["rows"].append(mine)
+                        run["step"] = int(mine[-1, 4]) >> STEP_SHIFT
                 self._drained = int(rows[-1, 0])
             if time.monotonic() - last_report >= 1.0:
                 last_report = time.monotonic()

@@ -50,7 +50,7 @@ from typing import Any
 
 import numpy as np
 
-from .shared import F_BRAKE, F_POUR, F_RUN, F_TRANSIT, REASONS, WIDTH, SceneSlot, Snapshot, StopLatch, TickRing
+from .shared import F_BRAKE, F_POUR, F_RUN, F_TRANSIT, REASONS, STEP_SHIFT, WIDTH, SceneSlot, Snapshot, StopLatch, TickRing
 
 #: Ticks between two published simulation states (10 ms).
 SNAPSHOT_PERIOD = 10
@@ -227,8 +227,8 @@ class ArmLoop:
     def _run_tick(self, k: int) -> None:
         ex = self.executor
         seg = ex.segment
-        flags = F_RUN | (F_POUR if seg is not None and seg.name.startswith("pour") else 0) \
-            | (F_TRANSIT if seg is not None and seg.transit else 0)
+        flags = F_RUN if seg is None else (F_RUN | (F_POUR if seg.name.startswith("pour") else 0)
+                                           | (F_TRANSIT if seg.transit else 0) | (seg.step << STEP_SHIFT))
         c = ex.commanded
         self._row(flags, c.q, c.dq, ex.last.reference.p, ex.last_lateness, ex.last_compute)
         self._check_latch(True)

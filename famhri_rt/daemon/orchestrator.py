@@ -75,10 +75,12 @@ class Job:
         if self.cancelled:
             raise Cancelled(self.id)
 
-    def to_json(self) -> dict[str, Any]:
-        """The job's public view (the interaction's ``famhri interact --json`` object once it ended)."""
+    def to_json(self, step: int | None = None) -> dict[str, Any]:
+        """The job's public view (the interaction's ``famhri interact --json`` object once it ended; a run's
+        report, or while it runs the step it is at)."""
+        progress = {} if self.result or step is None else {"step": step}
         return {**(self.result or {}), "id": self.id, "state": self.state, "done": self.done, "question": self.question,
-                "error": self.error, **({} if self.result else {"stages": self.stages})}
+                "error": self.error, **({} if self.result else {"stages": self.stages}), **progress}
 
 
 class ApiConfirmer:
@@ -271,21 +273,28 @@ class Orchestrator:
         if not result.ok or result.plan is None:
             return {"verified": False, "diagnostics": [d.as_dict() for d in result.diagnostics]}
         job = self._claim("run", {"plan": json.loads(text)})
-        threading.Thread(target=self._run_plan, args=(job, result.plan), name=f"run-{job.id}", daemon=True).start()
+        threading.Thread(target=self._run_plan, args=(job, result.plan, scene), name=f"run-{job.id}", daemon=True).start()
         return {"verified": True, "run": job.id,
                 "diagnostics": [d.as_dict() for d in result.diagnostics]}
 
-    def _run_plan(self, job: Job, plan: Any) -> None:
+    def _run_plan(self, job: Job, plan: Any, scene: Any) -> None:
+        from famhri_rt.dsl.bind import bind_pixels
+        from famhri_rt.effects import intended_effects
+        from famhri_rt.sim.judge import Judge
+
         job.state = "running"
         self.publish("run", {"id": job.id, "started": True})
         try:
+            judge = Judge(self.arm.sync())
             run = self.arm.execute(plan)
             self.arm.sync()
             self._ran(run)
+            effects = intended_effects(bind_pixels(plan, scene), scene)
+            verdicts = judge.judge(effects, completed=run.completed) if run.completed and effects else []
             job.result = {"state": "completed" if run.completed else "stopped", "steps_done": run.steps_done,
                           "steps": len(plan.steps), "faults": [_fault(f) for f in run.faults],
                           "stop_violations": [_fault(f) for f in run.stop_violations],
-                          "metrics": run.metrics}
+                          "metrics": run.metrics, "effects": [v.to_json() for v in verdicts]}
             job.state = job.result["state"]
         except ArmError as exc:
             job.state, job.error = "failed", str(exc)

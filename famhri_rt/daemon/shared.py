@@ -34,8 +34,9 @@ COLUMNS: tuple[str, ...] = ("tick", "t", "lateness", "compute", "flags", "run",
 WIDTH = len(COLUMNS)
 #: Rows kept in the ring.
 SLOTS = 1 << 15
-#: Flag bits of a tick row.
+#: Flag bits of a tick row; the running segment's step index is stored from bit ``STEP_SHIFT`` up.
 F_RUN, F_POUR, F_BRAKE, F_TRANSIT = 1, 2, 4, 8
+STEP_SHIFT = 8
 #: Reasons of a stop request, by code.
 REASONS = {1: "e-stop", 2: "cancel", 3: "shutdown"}
 #: Bytes of the scene slot.
