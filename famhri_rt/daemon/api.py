@@ -34,6 +34,8 @@ from .orchestrator import Conflict, NotFound, Orchestrator
 
 #: Largest request body (bytes): 1 MiB.
 MAX_BODY = 1 << 20
+#: Bytes of an over-long body read and dropped before the 413 (beyond, the connection just closes).
+DRAIN_LIMIT = 64 << 20
 #: Seconds between keep-alive comments on an idle event stream.
 KEEPALIVE_S = 10.0
 
@@ -91,6 +93,7 @@ class Guard:
                 return
         length = headers.get("content-length")
         if length is not None and length.isdigit() and int(length) > MAX_BODY:
+            await _drain(receive, DRAIN_LIMIT)  # so the client finishes sending and reads the answer
             await _send_json(send, 413, {"detail": f"the body is over {MAX_BODY} bytes"})
             return
         seen = 0
@@ -119,6 +122,18 @@ class Guard:
             await send(msg)
 
         await self.app(scope, counted, guarded_send)
+
+
+async def _drain(receive: Receive, limit: int) -> None:
+    """Read and drop a request body, up to ``limit`` bytes."""
+    seen = 0
+    while seen <= limit:
+        msg = await receive()
+        if msg["type"] != "http.request":
+            return
+        seen += len(msg.get("body", b""))
+        if not msg.get("more_body", False):
+            return
 
 
 async def _send_json(send: Send, status: int, body: dict[str, Any]) -> None:

@@ -95,7 +95,7 @@ def test_a_cancel_ends_the_interaction_at_its_question(daemon: Daemon) -> None:
 
 
 def test_bad_requests_get_413_422_404_and_a_bad_plan_gets_diagnostics(daemon: Daemon) -> None:
-    code, _ = daemon.request("POST", "/plans", raw=b"{" + b" " * (1 << 20 + 1) + b"}")
+    code, _ = daemon.request("POST", "/plans", raw=b"{" + b" " * (1 << 20) + b"}")
     assert code == 413
     code, out = daemon.request("POST", "/interactions", {"say": "put this there"})
     assert code == 422 and "look" in json.dumps(out)
