@@ -176,8 +176,12 @@ def create_app(orch: Orchestrator, token: str | None = None) -> FastAPI:
     @app.get("/scene")
     async def scene() -> Any:
         """The newest perceived scene (ground truth in the simulation), as the linter reads it."""
-        s = orch.arm.latest_scene
-        return s.model_dump(mode="json") if s is not None else None
+        for _ in range(100):  # the perception feed publishes within 50 ms (after a start or a scene rebuild)
+            s = orch.arm.latest_scene
+            if s is not None:
+                return s.model_dump(mode="json")
+            await asyncio.sleep(0.02)
+        return JSONResponse({"detail": "no scene yet: the perception feed has not delivered one"}, status_code=503)
 
     @app.get("/events")
     async def events(request: Request) -> StreamingResponse:
