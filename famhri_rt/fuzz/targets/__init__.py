@@ -6,15 +6,13 @@
 | :mod:`.fuse` | ``fuse`` |
 | :mod:`.gaze` | ``words_whisper``, ``words_csv``, ``words_aea``, ``eye_gaze``, ``trajectory``, ``online_calibration``, ``recording`` |
 | :mod:`.agents` | ``command``, ``command_answer`` |
+| :mod:`.daemon` | ``daemon`` |
 
 Where new readers of outside data go: a module here that builds a
 :class:`~famhri_rt.fuzz.target.Target` and calls ``register``, and an import
-below. The daemon's HTTP request bodies (``famhri serve``) belong in a
-``daemon.py`` here once ``famhri_rt/daemon`` exists: feed each body to the
-handler's own validation, count its documented 4xx answer as an error and
-anything else raised as a traceback.
+below.
 """
 
 from __future__ import annotations
 
-from . import agents, fuse, gaze, plans  # noqa: F401  (each registers its targets)
+from . import agents, daemon, fuse, gaze, plans  # noqa: F401  (each registers its targets)
