@@ -186,6 +186,9 @@ class FakeDaemon:
             stages = [{"name": "command", "ms": 12.5}, {"name": "fusion", "ms": 3.0, "target": 0}][: self.polls]
             question = {"text": "this one?", "object": "fruit_1", "target": 0} if self.polls == 2 else None
             done = self.polls >= 3
+            if done:  # the final report's stages: one more, not at the end
+                stages = [{"name": "command", "ms": 12.5}, {"name": "frames", "ms": 9.0, "target": 0},
+                          {"name": "fusion", "ms": 3.0, "target": 0}]
             return 200, {"id": "i1", "state": "idle" if done else "confirming", "done": done, "question": question,
                          "stages": stages, "referred": ["fruit_1", "plate_2"], "confirmations": [], "plan": None,
                          "faults": [], "failure": None}
@@ -242,7 +245,7 @@ def test_say_wait_prints_each_stage_once_and_the_question(fake: FakeDaemon, monk
     assert main(["client", "--url", fake.url, "say", "put this on that plate", "--look", "fruit_1", "--look",
                  "plate_2", "--answers", "api", "--wait"]) == 0
     out = capsys.readouterr().out
-    assert out.count("command") == 1 and out.count("fusion") == 1
+    assert out.count("command") == 1 and out.count("fusion") == 1 and out.count("frames") == 1
     assert "question: this one? [fruit_1] -> famhri client confirm i1 yes|no" in out
     assert "SUCCESS" in out
 

@@ -28,6 +28,7 @@ import json
 import os
 import sys
 import time
+from collections import Counter
 from pathlib import Path
 from typing import IO, Any
 
@@ -256,7 +257,10 @@ def _events(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int
             if args.json:
                 _emit(out, {"event": event.type, "data": event.data})
             else:
-                out.write(f"{event.type:<12} {json.dumps(event.data)}\n")
+                data = event.data
+                if isinstance(data, dict) and data.get("type") == event.type and "data" in data:
+                    data = data["data"]  # the daemon wraps each event's payload with its type, time and sequence
+                out.write(f"{event.type:<12} {json.dumps(data)}\n")
                 out.flush()
             seen += 1
             if args.count is not None and seen >= args.count:
@@ -296,15 +300,23 @@ ACTIONS = {"status": _status, "say": _say, "confirm": _confirm, "cancel": _cance
 # -- following --------------------------------------------------------------------------------------------------
 def follow_interaction(client: DaemonClient, interaction_id: str, out: IO[str], quiet: bool = False,
                        poll_s: float = POLL_S) -> dict[str, Any]:
-    """Poll ``GET /interactions/{id}`` until ``done``, printing new stages and questions (to stderr when ``quiet``)."""
+    """Poll ``GET /interactions/{id}`` until ``done``, printing new stages and questions (to stderr when ``quiet``).
+
+    A stage is new when its (name, target) has come more often than printed so
+    far: the live list and the final report's list need not agree in order.
+    """
     log = sys.stderr if quiet else out
-    shown, asked = 0, None
+    shown: Counter[tuple[Any, Any]] = Counter()  # stages printed, by (name, target)
+    asked = None
     while True:
         d = client.interaction(interaction_id)
-        stages = d.get("stages") or []
-        for stage in stages[shown:]:
-            log.write(_stage_line(stage) + "\n")
-        shown = max(shown, len(stages))
+        here: Counter[tuple[Any, Any]] = Counter()
+        for stage in d.get("stages") or []:  # the final report's list may hold more stages, in another order
+            key = (stage.get("name"), stage.get("target")) if isinstance(stage, dict) else (str(stage), None)
+            here[key] += 1
+            if here[key] > shown[key]:
+                log.write(_stage_line(stage) + "\n")
+                shown[key] += 1
         question = d.get("question")
         if question and question != asked:
             log.write(_question_line(interaction_id, question) + "\n")
@@ -324,7 +336,7 @@ def follow_run(client: DaemonClient, run_id: str, out: IO[str], quiet: bool = Fa
         d = client.run(run_id)
         if d.get("steps_done") != steps:
             steps = d.get("steps_done")
-            log.write(f"  run {run_id}: {d.get('state')}, {steps} steps done\n")
+            log.write(f"  run {run_id}: {d.get('state')}, {'-' if steps is None else steps} steps done\n")
             log.flush()
         if d.get("done"):
             return d
@@ -422,9 +434,13 @@ def _print_interaction(d: dict[str, Any], out: IO[str]) -> None:
 
 
 def _print_run(d: dict[str, Any], out: IO[str]) -> None:
-    out.write(f"run {d.get('id')}: {d.get('state')}, {d.get('steps_done')} steps done\n")
+    steps = d.get("steps_done")
+    of = f" of {d['steps']}" if isinstance(d.get("steps"), int) else ""
+    out.write(f"run {d.get('id')}: {d.get('state')}, {'-' if steps is None else steps}{of} steps done"
+              f"{': ' + str(d['error']) if d.get('error') else ''}\n")
     for f in d.get("faults") or []:
         out.write(f"fault: {_fault_line(f)}\n")
     metrics = d.get("metrics") or {}
     if metrics:
-        out.write("metrics: " + ", ".join(f"{k} {v}" for k, v in metrics.items() if not isinstance(v, (dict, list))) + "\n")
+        out.write("metrics: " + ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                                          for k, v in metrics.items() if not isinstance(v, (dict, list))) + "\n")
