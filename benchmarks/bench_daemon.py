@@ -190,6 +190,18 @@ def move_plan(scene: dict[str, Any], distance_m: float = 0.15) -> dict[str, Any]
     return {"steps": [{"action": "move", "offset": {"right": right}}, {"action": "move", "offset": {"right": -right}}]}
 
 
+def scene_of(client: DaemonClient, timeout_s: float = 30.0) -> dict[str, Any]:
+    """``GET /scene``, asked again while the daemon answers 503 (no perceived scene yet, e.g. after a scene reset)."""
+    t0 = time.perf_counter()
+    while True:
+        try:
+            return client.scene()
+        except DaemonError as exc:
+            if exc.status != 503 or time.perf_counter() - t0 > timeout_s:
+                raise
+            time.sleep(0.2)
+
+
 def run_interaction(client: DaemonClient, say: str, look: list[str]) -> dict[str, Any]:
     """Start one interaction and poll it to its end; returns its final report with ``wall_s``."""
     t0 = time.perf_counter()
@@ -220,12 +232,11 @@ def interaction_phase(client: DaemonClient, seconds: float, pour_every: int, log
     failures: list[str] = []
     end = time.perf_counter() + seconds
     while time.perf_counter() < end:
-        scene = client.scene()
-        found = free_targets(scene)
+        found = free_targets(scene_of(client))
         if found is None:
             client.scene_reset()
             resets += 1
-            found = free_targets(client.scene())
+            found = free_targets(scene_of(client))
             if found is None:
                 raise RuntimeError("the scene has no fruit on no plate and no empty plate, even after a reset")
         fruit, plate, cup = found
@@ -264,11 +275,11 @@ def estop_phase(client: DaemonClient, n: int, rng: random.Random, log: Any) -> l
     out: list[dict[str, Any]] = []
     for k in range(n):
         _wait_idle(client)
-        plan = move_plan(client.scene())
+        plan = move_plan(scene_of(client))
         answer = client.plan(plan)
         if not answer.get("verified"):
             client.scene_reset()
-            plan = move_plan(client.scene())
+            plan = move_plan(scene_of(client))
             answer = client.plan(plan)
         if not answer.get("verified"):
             out.append({"k": k, "error": "the move plan did not verify", "diagnostics": answer.get("diagnostics")})

@@ -398,7 +398,10 @@ def _loop_line(t: dict[str, Any]) -> str:
 def _fault_line(f: Any) -> str:
     if not isinstance(f, dict):
         return str(f)
-    return f"{f.get('code', '?')} {f.get('message', '')}".strip()
+    where = f" at tick {f['tick']}" if f.get("tick") is not None else ""
+    text = f.get("message") or f.get("detail") or ""
+    values = ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in (f.get("values") or {}).items())
+    return f"{f.get('code', '?')}{where}" + (f": {text}" if text else "") + (f" ({values})" if values else "")
 
 
 def _stage_line(s: Any) -> str:
@@ -430,7 +433,9 @@ def _print_interaction(d: dict[str, Any], out: IO[str]) -> None:
     elif interaction_succeeded(d):
         out.write(f"SUCCESS ({d.get('state')})\n")
     else:
-        out.write(f"FAILED ({d.get('state')}): {d.get('failure') or d.get('error') or 'see faults and effects'}\n")
+        reason = (d.get("failure") or d.get("error")
+                  or ("cancelled" if d.get("state") == "cancelled" else "see faults and effects"))
+        out.write(f"FAILED ({d.get('state')}): {reason}\n")
 
 
 def _print_run(d: dict[str, Any], out: IO[str]) -> None:
