@@ -43,6 +43,8 @@ from .tick_stats import TickStats
 DRAIN_PERIOD = 0.02
 #: Seconds between two published scenes (20 Hz, as a perception pipeline).
 SCENE_PERIOD = 0.05
+#: Snapshot capacity as a multiple of the first scene's state size.
+SNAPSHOT_ROOM = 4
 #: Seconds the loop may take to start (imports, world, first scene).
 START_TIMEOUT = 120.0
 
@@ -68,7 +70,8 @@ class Arm:
         self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
         size = mujoco.mj_stateSize(self.replica.model, self._spec)
         ctx = mp.get_context("spawn")
-        self.ring, self.snapshot, self.slot, self.latch = TickRing(ctx), Snapshot(ctx, size), SceneSlot(ctx), StopLatch(ctx)
+        self.ring, self.slot, self.latch = TickRing(ctx), SceneSlot(ctx), StopLatch(ctx)
+        self.snapshot = Snapshot(ctx, SNAPSHOT_ROOM * size)  # room for a rebuilt scene with more objects
         self.ring.attach()
         self.snapshot.attach()
         self._cmd, cmd_child = ctx.Pipe()
@@ -146,7 +149,7 @@ class Arm:
         import mujoco
 
         w = self.replica if world is None else world
-        state = np.zeros_like(self._feed_state)
+        state = np.zeros(mujoco.mj_stateSize(w.model, self._spec))
         if self.snapshot.read(state):
             mujoco.mj_setState(w.model, w.data, state, self._spec)
             mujoco.mj_forward(w.model, w.data)
@@ -189,6 +192,7 @@ class Arm:
 
             self.scenario, self.seed, self.replica = scenario, seed, replica
             self._feed_world = dataclasses.replace(replica, data=mujoco.MjData(replica.model))
+            self._feed_state = np.zeros(mujoco.mj_stateSize(replica.model, self._spec))
             self.latest_scene = None
         return reply["error"]
 

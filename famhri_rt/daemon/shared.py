@@ -81,30 +81,44 @@ class TickRing:
 
 
 class Snapshot:
-    """The simulation state behind a sequence lock."""
+    """The simulation state behind a sequence lock; room for ``capacity`` values (a rebuilt scene may have
+    another state size: :attr:`length` is the current one)."""
 
-    def __init__(self, ctx: BaseContext, size: int) -> None:
-        self.size = int(size)
-        self._buf = ctx.RawArray(ctypes.c_double, self.size)
+    def __init__(self, ctx: BaseContext, capacity: int) -> None:
+        self.capacity = int(capacity)
+        self._buf = ctx.RawArray(ctypes.c_double, self.capacity)
+        self._len = ctx.RawValue(ctypes.c_longlong, 0)
         self._seq = ctx.RawValue(ctypes.c_longlong, 0)
+
+    @property
+    def length(self) -> int:
+        """Values in the newest state."""
+        return int(self._len.value)
 
     def attach(self) -> None:
         """Map the buffer once in this process."""
         self.values = np.frombuffer(self._buf, dtype=np.float64)
 
     def write(self, state: np.ndarray) -> None:
-        """Publish ``state`` (the writer's only call)."""
+        """Publish ``state`` (the writer's only call); ``ValueError`` when it exceeds the capacity."""
+        n = state.shape[0]
+        if n > self.capacity:
+            raise ValueError(f"a state of {n} values does not fit the snapshot's {self.capacity}")
         self._seq.value += 1
-        self.values[:] = state
+        self.values[:n] = state
+        self._len.value = n
         self._seq.value += 1
 
     def read(self, out: np.ndarray) -> bool:
-        """Copy the newest complete state into ``out``; False when nothing was published yet."""
+        """Copy the newest complete state into ``out`` (of :attr:`length` values); False when nothing was
+        published yet or the state has another length (a scene rebuilt meanwhile)."""
         for _ in range(1000):
             s0 = self._seq.value
             if s0 % 2:
                 continue
-            out[:] = self.values
+            if self._len.value != out.shape[0]:
+                return False
+            out[:] = self.values[: out.shape[0]]
             if self._seq.value == s0:
                 return s0 > 0
         return False

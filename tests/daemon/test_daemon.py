@@ -170,3 +170,18 @@ def test_sigterm_during_a_motion_stops_the_arm_and_exits_0(tmp_path: Path) -> No
     time.sleep(0.5)
     assert d.stop(signal.SIGTERM) == 0
     assert f"run {run} ended stopped (FLT521 shutdown)" in d.log.read_text()
+
+
+def test_a_scene_reset_rebuilds_another_scenario_and_the_loop_keeps_ticking(daemon: Daemon) -> None:
+    before = daemon.ok("GET", "/status")
+    assert daemon.ok("POST", "/scene/reset", {"scenario": "S4", "seed": 2}) == {"scenario": "S4", "seed": 2}
+    scene = daemon.ok("GET", "/scene")
+    ids = {o["id"] for o in scene["objects"]}
+    status = daemon.wait("/status", lambda s: s["tick"] > before["tick"] + 200)
+    assert status["scenario"] == "S4" and status["loop_alive"]
+    out = daemon.ok("POST", "/plans", {"steps": [{"action": "move_to", "target": sorted(ids)[0]}]})
+    assert out["verified"] is True, out
+    assert daemon.wait(f"/runs/{out['run']}", lambda r: r["done"])["state"] == "completed"
+    code, bad = daemon.request("POST", "/scene/reset", {"scenario": "S9"})
+    assert code == 422
+    assert daemon.ok("POST", "/scene/reset", {"scenario": "S3", "seed": 1}) == {"scenario": "S3", "seed": 1}
