@@ -77,6 +77,8 @@ SAY_POUR = "put this on that then pour something from this on it"
 STATUS_HZ = 100.0
 #: How long one interaction may take before it is cancelled (s).
 INTERACTION_TIMEOUT_S = 180.0
+#: How long ``POST /reset`` is tried after an e-stop before the e-stop phase gives up (s).
+REST_TIMEOUT_S = 60.0
 LOOP_KEYS = ("count", "lateness_p50_us", "lateness_p99_us", "lateness_max_us", "missed_deadlines", "tick_p50_us",
              "tick_p99_us", "tick_max_us")
 
@@ -291,18 +293,28 @@ def estop_phase(client: DaemonClient, n: int, rng: random.Random, log: Any) -> l
         status = client.status()
         last = (status.get("estops") or [{}])[-1]
         rest_t0 = time.perf_counter()
+        error = None
         while True:
             try:
                 client.reset()
                 break
             except DaemonError as exc:
-                if exc.status != 409 or time.perf_counter() - rest_t0 > 15.0:
-                    raise
+                if exc.status != 409 or time.perf_counter() - rest_t0 > REST_TIMEOUT_S:
+                    error = f"POST /reset: {exc}"
+                    break
                 time.sleep(0.05)
+        after = client.run(str(answer["run"]))
         row = {"k": k, "wait_s": round(wait_s, 3), "run_state": before.get("state"), "steps_done": before.get("steps_done"),
                "received_tick": stop.get("received_tick"), "ticks": last.get("ticks"),
-               "brake_tick": last.get("brake_tick"), "rest_s": round(time.perf_counter() - rest_t0, 3)}
+               "brake_tick": last.get("brake_tick"), "rest_s": round(time.perf_counter() - rest_t0, 3),
+               "run_end": after.get("state"), "faults": [f.get("code") for f in after.get("faults") or [] if isinstance(f, dict)]}
+        if error:
+            row["error"] = error
         out.append(row)
+        if error:
+            print(f"e-stop {k + 1}/{n}: the arm did not come to rest within {REST_TIMEOUT_S:.0f} s ({error}); "
+                  f"the e-stop phase ends here", file=log, flush=True)
+            break
         print(f"e-stop {k + 1}/{n}: {row['ticks']} ticks (run {row['run_state']}, {row['steps_done']} steps done, "
               f"after {wait_s:.2f} s; at rest {row['rest_s']:.2f} s later)", file=log, flush=True)
     return out
