@@ -22,8 +22,9 @@ and loads it from this process:
 - **e-stops** (then, ``--estops`` times): ``POST /plans`` with a plan of two
   straight moves (0.15 m sideways toward the workspace's middle and back; it
   verifies on every S3 layout: ``famhri-lint``), a random wait of 0.2-2 s,
-  ``POST /estop``, the latency in ticks from ``GET /status``'s
-  ``estops[-1]["ticks"]`` (request received -> brake started), then
+  ``POST /estop``, the latency in ticks from the entry of ``GET /status``'s
+  ``estops`` with the ``received_tick`` that ``POST /estop`` answered
+  (request received -> brake started), then
   ``POST /reset`` until the arm is at rest (409 before).
 
 Then it reads the loop statistics from ``GET /status`` (``ticks``, the whole
@@ -272,6 +273,22 @@ def _wait_idle(client: DaemonClient, timeout_s: float = 30.0) -> None:
         time.sleep(0.1)
 
 
+def estop_record(client: DaemonClient, received_tick: Any, timeout_s: float = 10.0) -> dict[str, Any]:
+    """The loop's record of the e-stop received at ``received_tick`` from ``GET /status`` ``estops``, once it is there.
+
+    The loop writes its record when the brake starts, a tick or two after the
+    request, so the newest entry right after ``POST /estop`` may still be the
+    previous e-stop's; an empty dict when no record comes within ``timeout_s``.
+    """
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < timeout_s:
+        for record in reversed(client.status().get("estops") or []):
+            if record.get("received_tick") == received_tick:
+                return dict(record)
+        time.sleep(0.02)
+    return {}
+
+
 def estop_phase(client: DaemonClient, n: int, rng: random.Random, log: Any) -> list[dict[str, Any]]:
     """``n`` e-stops at random moments of a moving plan; each with its latency in ticks and what was moving."""
     out: list[dict[str, Any]] = []
@@ -290,8 +307,7 @@ def estop_phase(client: DaemonClient, n: int, rng: random.Random, log: Any) -> l
         time.sleep(wait_s)
         before = client.run(str(answer["run"]))
         stop = client.estop()
-        status = client.status()
-        last = (status.get("estops") or [{}])[-1]
+        last = estop_record(client, stop.get("received_tick"))
         rest_t0 = time.perf_counter()
         error = None
         while True:
