@@ -320,10 +320,12 @@ def estop_phase(client: DaemonClient, n: int, rng: random.Random, log: Any) -> l
                     break
                 time.sleep(0.05)
         after = client.run(str(answer["run"]))
-        row = {"k": k, "wait_s": round(wait_s, 3), "run_state": before.get("state"), "steps_done": before.get("steps_done"),
+        row = {"k": k, "wait_s": round(wait_s, 3), "run_state": before.get("state"),
+               "at_step": before.get("step", before.get("steps_done")),
                "received_tick": stop.get("received_tick"), "ticks": last.get("ticks"),
                "brake_tick": last.get("brake_tick"), "rest_s": round(time.perf_counter() - rest_t0, 3),
-               "run_end": after.get("state"), "faults": [f.get("code") for f in after.get("faults") or [] if isinstance(f, dict)]}
+               "run_end": after.get("state"),
+               "faults": [f.get("code") for f in after.get("faults") or [] if isinstance(f, dict)]}
         if error:
             row["error"] = error
         out.append(row)
@@ -331,7 +333,7 @@ def estop_phase(client: DaemonClient, n: int, rng: random.Random, log: Any) -> l
             print(f"e-stop {k + 1}/{n}: the arm did not come to rest within {REST_TIMEOUT_S:.0f} s ({error}); "
                   f"the e-stop phase ends here", file=log, flush=True)
             break
-        print(f"e-stop {k + 1}/{n}: {row['ticks']} ticks (run {row['run_state']}, {row['steps_done']} steps done, "
+        print(f"e-stop {k + 1}/{n}: {row['ticks']} ticks (run {row['run_state']} at step {row['at_step']}, "
               f"after {wait_s:.2f} s; at rest {row['rest_s']:.2f} s later)", file=log, flush=True)
     return out
 
@@ -345,7 +347,8 @@ def start_daemon(port: int, episodes: Path, scenario: str, seed: int, log_path: 
     return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT)
 
 
-def wait_ready(client: DaemonClient, proc: subprocess.Popen[bytes] | None, timeout_s: float, log_path: Path | None) -> None:
+def wait_ready(client: DaemonClient, proc: subprocess.Popen[bytes] | None, timeout_s: float,
+               log_path: Path | None) -> None:
     """Until ``GET /status`` answers; raises ``RuntimeError`` with the daemon's log tail if it exits or times out."""
     t0 = time.perf_counter()
     while time.perf_counter() - t0 < timeout_s:
@@ -393,10 +396,12 @@ def build_report(args: argparse.Namespace, final: dict[str, Any], status: Status
     measured = [e["ticks"] for e in estops if isinstance(e.get("ticks"), int)]
     api = status.latencies_ms
     report: dict[str, Any] = {
-        **{k: loop[k] for k in ("lateness_p50_us", "lateness_p99_us", "lateness_max_us", "missed_deadlines", "tick_p99_us")},
+        **{k: loop[k] for k in ("lateness_p50_us", "lateness_p99_us", "lateness_max_us", "missed_deadlines",
+                                "tick_p99_us")},
         "tick_p50_us": loop["tick_p50_us"], "tick_max_us": loop["tick_max_us"], "ticks": loop["count"],
         "estop_ticks": max(measured) if measured else None,
-        "api_p50_ms": percentile(api, 0.5), "api_p99_ms": percentile(api, 0.99), "api_max_ms": max(api, default=float("nan")),
+        "api_p50_ms": percentile(api, 0.5), "api_p99_ms": percentile(api, 0.99),
+        "api_max_ms": max(api, default=float("nan")),
         "api_requests": len(api), "api_errors": len(status.errors), "api_error_samples": status.errors[:5],
         "pour": loop_figures(ticks.get("pour") or {}),
         "interactions": interactions, "estops": estops,
@@ -458,7 +463,8 @@ def print_table(r: dict[str, Any]) -> None:
         print(f"daemon: SIGTERM -> exit {d['exit']} in {d['seconds']} s")
     print("targets: " + ", ".join(f"{k} {'met' if v else 'NOT met'}" for k, v in r["targets"].items()))
     la = r["load_avg"]
-    print(f"load average start {' '.join(f'{x:.2f}' for x in la['start'])}, end {' '.join(f'{x:.2f}' for x in la['end'])} "
+    print(f"load average start {' '.join(f'{x:.2f}' for x in la['start'])}, "
+          f"end {' '.join(f'{x:.2f}' for x in la['end'])} "
           f"on {os.cpu_count()} cores; {r['seconds']:.0f} s of interactions")
 
 
@@ -507,8 +513,9 @@ def main(argv: list[str] | None = None) -> int:
             client.status()
             idle.append((time.perf_counter() - t0) * 1e3)
             time.sleep(0.01)
-        reference = {"bare_loop": bare, "pink_solve_ik_us": unit_us, "idle_status": {"api_p50_ms": percentile(idle, 0.5),
-                                                         "api_p99_ms": percentile(idle, 0.99), "requests": len(idle)}}
+        reference = {"bare_loop": bare, "pink_solve_ik_us": unit_us,
+                     "idle_status": {"api_p50_ms": percentile(idle, 0.5), "api_p99_ms": percentile(idle, 0.99),
+                                     "requests": len(idle)}}
         status, events = StatusLoad(url), EventReader(url)
         threads = [threading.Thread(target=status.run, daemon=True), threading.Thread(target=events.run, daemon=True)]
         for t in threads:

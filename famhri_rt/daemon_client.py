@@ -254,7 +254,7 @@ class DaemonClient:
         return self.request("POST", "/plans", document)
 
     def plan_text(self, text: str) -> dict[str, Any]:
-        """``POST /plans`` with the plan's JSON text as it is (so that diagnostics' lines and columns are the file's)."""
+        """``POST /plans`` with the plan's JSON text as it is (diagnostics' lines and columns are then the file's)."""
         return self.request("POST", "/plans", raw=text.encode("utf-8"))
 
     def run(self, run_id: str) -> dict[str, Any]:

@@ -163,7 +163,8 @@ class FakeDaemon:
 
             def do_GET(self) -> None:
                 if self.path == "/events":
-                    data = "event: state\ndata: {\"state\": \"idle\"}\n\n: ping\n\nevent: ticks\ndata: {\"count\": 5}\n\n"
+                    data = ('event: state\ndata: {"state": "idle"}\n\n: ping\n\n'
+                            'event: ticks\ndata: {"count": 5}\n\n')
                     return self._answer(200, data, "text/event-stream")
                 self._handle("GET")
 
@@ -195,7 +196,8 @@ class FakeDaemon:
         if (method, path) == ("POST", "/interactions/i1/confirm"):
             return 409, {"detail": "no question is pending for interaction i1"}
         if (method, path) == ("POST", "/plans"):
-            return 200, {"verified": False, "diagnostics": [{"code": "FAM101", "severity": "error", "pointer": "/steps/0",
+            return 200, {"verified": False, "diagnostics": [{"code": "FAM101", "severity": "error",
+                                                             "pointer": "/steps/0",
                                                              "message": "unknown object", "line": 1, "column": 12}]}
         return 404, {"detail": f"no route {method} {path}"}
 
@@ -273,7 +275,8 @@ def test_status_works_without_a_token_and_events_stop_after_count(fake: FakeDaem
     assert lines == [{"event": "state", "data": {"state": "idle"}}, {"event": "ticks", "data": {"count": 5}}]
 
 
-def test_an_event_stream_that_ends_before_count_is_reported(fake: FakeDaemon, capsys: pytest.CaptureFixture[str]) -> None:
+def test_an_event_stream_that_ends_before_count_is_reported(fake: FakeDaemon,
+                                                             capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["client", "--url", fake.url, "events", "--count", "5"]) == 2
     captured = capsys.readouterr()
     assert captured.out.splitlines()[0].startswith("state") and "after 2 of 5 events" in captured.err

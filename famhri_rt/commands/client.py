@@ -51,7 +51,8 @@ def register(subparsers: Any) -> None:
     p.add_argument("--url", default=os.environ.get("FAMHRI_URL", DEFAULT_URL),
                    help=f"the daemon's base URL (default $FAMHRI_URL or {DEFAULT_URL})")
     p.add_argument("--token-file", metavar="FILE", help="file holding the bearer token (wins over $FAMHRI_TOKEN)")
-    p.add_argument("--timeout", type=float, default=10.0, metavar="S", help="seconds to wait for an answer (default 10)")
+    p.add_argument("--timeout", type=float, default=10.0, metavar="S",
+                   help="seconds to wait for an answer (default 10)")
     common = argparse.ArgumentParser(add_help=False)
     common.add_argument("--json", action="store_true", help="print JSON")
     actions = p.add_subparsers(dest="action", required=True, metavar="ACTION")
@@ -63,7 +64,8 @@ def register(subparsers: Any) -> None:
     say.add_argument("--answers", choices=("user", "api"), default="user",
                      help="who answers questions: the synthetic user (default) or the API (famhri client confirm)")
     say.add_argument("--user-seed", type=int, default=0, help="the synthetic user's seed (default 0)")
-    say.add_argument("--recording", metavar="PATH", help="instead of TEXT: a recording or episode folder on the daemon's disk")
+    say.add_argument("--recording", metavar="PATH",
+                     help="instead of TEXT: a recording or episode folder on the daemon's disk")
     say.add_argument("--wait", action="store_true", help="follow the interaction to its end")
     confirm = actions.add_parser("confirm", parents=[common], help="answer the pending question of an interaction")
     confirm.add_argument("id", help="interaction id")
@@ -129,7 +131,8 @@ def _status(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int
     out.write(f"state {s.get('state')}{' (E-STOPPED)' if s.get('estopped') else ''}; interaction "
               f"{s.get('interaction') or '-'}; run {s.get('run') or '-'}"
               f"{'' if s.get('loop_alive', True) else '; the control loop is NOT running'}\n")
-    out.write(f"scene {s.get('scenario')} seed {s.get('seed')}; tick {s.get('tick')}; up {_num(s.get('uptime_s'), '.1f')} s\n")
+    out.write(f"scene {s.get('scenario')} seed {s.get('seed')}; tick {s.get('tick')}; "
+              f"up {_num(s.get('uptime_s'), '.1f')} s\n")
     ticks = s.get("ticks") or {}
     out.write(f"loop: {_loop_line(ticks)}\n")
     if s.get("scheduling"):
@@ -152,7 +155,8 @@ def _say(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int:
         interaction_id = client.replay_recording(args.recording)
     else:
         if not args.text:
-            raise UsageError("say: give the spoken command, e.g. say \"put this on that plate\" --look fruit_1 --look plate_2")
+            raise UsageError("say: give the spoken command, e.g. "
+                             "say \"put this on that plate\" --look fruit_1 --look plate_2")
         if not args.look:
             raise UsageError("say: give one --look per target of the command (an object id or table:X,Y)")
         interaction_id = client.say(args.text, args.look, args.answers, args.user_seed)
@@ -207,7 +211,8 @@ def _estop(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int:
     if args.json:
         _emit(out, answer)
     else:
-        out.write(f"e-stopped (request received at tick {answer.get('received_tick')}); `famhri client reset` clears it\n")
+        out.write(f"e-stopped (request received at tick {answer.get('received_tick')}); "
+                  "`famhri client reset` clears it\n")
     return EXIT_OK
 
 
@@ -268,7 +273,8 @@ def _events(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int
     finally:
         stream.close()
     if args.count is not None and seen < args.count:
-        return _fail(f"the daemon at {client.url} ended the event stream after {seen} of {args.count} events", EXIT_USAGE)
+        return _fail(f"the daemon at {client.url} ended the event stream after {seen} of {args.count} events",
+                     EXIT_USAGE)
     return EXIT_OK
 
 
@@ -329,14 +335,15 @@ def follow_interaction(client: DaemonClient, interaction_id: str, out: IO[str], 
 
 def follow_run(client: DaemonClient, run_id: str, out: IO[str], quiet: bool = False,
                poll_s: float = POLL_S) -> dict[str, Any]:
-    """Poll ``GET /runs/{id}`` until ``done``, printing each new step count (to stderr when ``quiet``)."""
+    """Poll ``GET /runs/{id}`` until ``done``, printing each change of state or step (to stderr when ``quiet``)."""
     log = sys.stderr if quiet else out
-    steps = -1
+    shown: tuple[Any, Any, Any] | None = None
     while True:
         d = client.run(run_id)
-        if d.get("steps_done") != steps:
-            steps = d.get("steps_done")
-            log.write(f"  run {run_id}: {d.get('state')}, {'-' if steps is None else steps} steps done\n")
+        now = (d.get("state"), d.get("step"), d.get("steps_done"))
+        if now != shown:
+            shown = now
+            log.write(f"  run {run_id}: {_progress(d)}\n")
             log.flush()
         if d.get("done"):
             return d
@@ -380,7 +387,8 @@ def diagnostic_line(d: Any, filename: str) -> str:
     """A linter diagnostic (its JSON form) as ``file:line:col: CODE severity [pointer]: message``."""
     if not isinstance(d, dict):
         return f"{filename}: {d}"
-    return (f"{filename}:{d.get('line') or 1}:{d.get('column') or 1}: {d.get('code', '?')} {d.get('severity', 'error')} "
+    return (f"{filename}:{d.get('line') or 1}:{d.get('column') or 1}: {d.get('code', '?')} "
+            f"{d.get('severity', 'error')} "
             f"[{d.get('pointer', '')}]: {d.get('message', '')}")
 
 
@@ -400,7 +408,8 @@ def _fault_line(f: Any) -> str:
         return str(f)
     where = f" at tick {f['tick']}" if f.get("tick") is not None else ""
     text = f.get("message") or f.get("detail") or ""
-    values = ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in (f.get("values") or {}).items())
+    values = ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                       for k, v in (f.get("values") or {}).items())
     return f"{f.get('code', '?')}{where}" + (f": {text}" if text else "") + (f" ({values})" if values else "")
 
 
@@ -438,11 +447,16 @@ def _print_interaction(d: dict[str, Any], out: IO[str]) -> None:
         out.write(f"FAILED ({d.get('state')}): {reason}\n")
 
 
+def _progress(d: dict[str, Any]) -> str:
+    """``running, at step 1`` while a run runs (its ``step``), ``completed, 2 of 2 steps done`` once it ended."""
+    if d.get("steps_done") is not None:
+        of = f" of {d['steps']}" if isinstance(d.get("steps"), int) else ""
+        return f"{d.get('state')}, {d['steps_done']}{of} steps done"
+    return f"{d.get('state')}" + (f", at step {d['step']}" if d.get("step") is not None else "")
+
+
 def _print_run(d: dict[str, Any], out: IO[str]) -> None:
-    steps = d.get("steps_done")
-    of = f" of {d['steps']}" if isinstance(d.get("steps"), int) else ""
-    out.write(f"run {d.get('id')}: {d.get('state')}, {'-' if steps is None else steps}{of} steps done"
-              f"{': ' + str(d['error']) if d.get('error') else ''}\n")
+    out.write(f"run {d.get('id')}: {_progress(d)}{': ' + str(d['error']) if d.get('error') else ''}\n")
     for f in d.get("faults") or []:
         out.write(f"fault: {_fault_line(f)}\n")
     metrics = d.get("metrics") or {}
