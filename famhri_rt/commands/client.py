@@ -110,6 +110,10 @@ def run_client(args: argparse.Namespace, out: IO[str] | None = None) -> int:
     except KeyboardInterrupt:
         out.flush()
         return 130
+    except BrokenPipeError:  # the reader went away (``famhri client events | head -3``): stop quietly
+        if out is sys.stdout:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # no second error at exit
+        return EXIT_OK
 
 
 def _fail(message: str, code: int) -> int:
