@@ -16,6 +16,7 @@ import argparse
 import ipaddress
 import os
 import signal
+import socket
 import sys
 import threading
 from pathlib import Path
@@ -54,6 +55,16 @@ def _loopback(host: str) -> bool:
         return False
 
 
+def _check_port(host: str, port: int) -> None:
+    """``ValueError`` when ``host:port`` cannot be bound (another daemon there), before the loop starts."""
+    try:
+        with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET) as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+            s.bind((host, port))
+    except OSError as exc:
+        raise ValueError(f"cannot listen on {host}:{port}: {exc.strerror or exc} (is another daemon running?)") from None
+
+
 def read_token(path: str) -> str:
     """The token in ``path`` (surrounding whitespace dropped); ``ValueError`` when unreadable or empty."""
     try:
@@ -73,6 +84,7 @@ def run(args: argparse.Namespace) -> int:
         if not _loopback(args.host) and not args.token_file:
             raise ValueError(f"--host {args.host} is not a loopback address: give --token-file")
         token = read_token(args.token_file) if args.token_file else None
+        _check_port(args.host, args.port)
         episodes = Path(args.episodes)
         episodes.mkdir(parents=True, exist_ok=True)
     except (ValueError, OSError) as exc:
