@@ -243,7 +243,7 @@ def create_app(orch: Orchestrator, token: str | None = None) -> FastAPI:
         return orch.job(job_id, "run").to_json(step=orch.arm.step)
 
     @app.post("/estop")
-    async def estop() -> dict[str, Any]:
+    def estop() -> dict[str, Any]:
         """The safe stop starts within 2 ticks; plans and interactions are refused until ``POST /reset``."""
         return orch.estop()
 

@@ -78,7 +78,7 @@ class Job:
     def to_json(self, step: int | None = None) -> dict[str, Any]:
         """The job's public view (the interaction's ``famhri interact --json`` object once it ended; a run's
         report, or while it runs the step it is at)."""
-        progress = {} if self.result or step is None else {"step": step}
+        progress = {} if self.result or step is None else {"step": step, "steps_done": step}
         return {**(self.result or {}), "id": self.id, "state": self.state, "done": self.done, "question": self.question,
                 "error": self.error, **({} if self.result else {"stages": self.stages}), **progress}
 
@@ -350,6 +350,12 @@ class Orchestrator:
             job.cancelled = True
             job._answer.set()
         self.publish("estop", {"received_tick": received})
+        end = time.monotonic() + 0.2  # the loop's record of it: within 2 ticks, read back at the next drain
+        while time.monotonic() < end:
+            record = next((e for e in reversed(self.arm.estops) if e["received_tick"] == received), None)
+            if record is not None:
+                return {"estopped": True, **record}
+            time.sleep(0.005)
         return {"estopped": True, "received_tick": received}
 
     def reset(self) -> dict[str, Any]:
