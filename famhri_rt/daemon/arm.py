@@ -43,6 +43,12 @@ from .tick_stats import TickStats
 DRAIN_PERIOD = 0.02
 #: Seconds between two published scenes (20 Hz, as a perception pipeline).
 SCENE_PERIOD = 0.05
+#: Memory settings of the loop and job processes: every allocation through the C library, which keeps what it
+#: once had instead of giving it back to the system. On this VM, pages given back and touched again cost
+#: milliseconds each (tick CPU time p99 0.74 -> 0.60 ms, max 13.6 -> 2.6 ms, ticks over 1.5 ms 15 -> 0 in one
+#: put-on-plate run under SCHED_FIFO, each controller call timed; docs/daemon.md).
+LOOP_ENV = {"PYTHONMALLOC": "malloc", "MALLOC_TRIM_THRESHOLD_": "4000000000", "MALLOC_MMAP_THRESHOLD_": "4000000000",
+            "MALLOC_TOP_PAD_": str(64 << 20)}
 #: Snapshot capacity as a multiple of the first scene's state size.
 SNAPSHOT_ROOM = 4
 #: Seconds the loop may take to start (imports, world, first scene).
@@ -83,8 +89,17 @@ class Arm:
         self.loop = ctx.Process(target=loop_process.main, name="famhri-loop", daemon=True,
                                 args=(scenario, seed, self.ring, self.snapshot, self.slot, self.latch, cmd_child,
                                       jobs_loop, loop_cpu))
-        self.jobs.start()
-        self.loop.start()
+        saved = {k: os.environ.get(k) for k in LOOP_ENV}
+        os.environ.update(LOOP_ENV)  # read by the children's interpreter and C library at their start
+        try:
+            self.jobs.start()
+            self.loop.start()
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
         if other:  # the daemon's threads and the job process keep off the loop's CPU
             try:
                 os.sched_setaffinity(0, other)

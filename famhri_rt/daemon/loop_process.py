@@ -141,6 +141,18 @@ def scheduling(pin_cpu: int | None) -> dict[str, Any]:
     return got
 
 
+def _lock_memory() -> str:
+    """Lock the process's pages in RAM, now and future ones (``mlockall(MCL_CURRENT | MCL_FUTURE)``), as
+    real-time loops do: no page of the loop is ever faulted in mid-tick. Returns ``"ok"`` or why not."""
+    try:
+        libc = ctypes.CDLL("libc.so.6", use_errno=True)
+        if libc.mlockall(3) == 0:
+            return "ok"
+        return os.strerror(ctypes.get_errno())
+    except OSError as exc:
+        return str(exc)
+
+
 def _die_with_parent() -> None:
     try:
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
@@ -313,6 +325,7 @@ def main(scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: Sce
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the daemon decides when the loop stops
     sched = scheduling(pin_cpu)
     loop = ArmLoop(scenario, seed, ring, snapshot, slot, latch, cmd, jobs)
+    sched["mlockall"] = _lock_memory()
     cmd.send(("ready", {"scheduling": sched, "pid": os.getpid(), "scenario": scenario, "seed": seed}))
     try:
         loop.serve()

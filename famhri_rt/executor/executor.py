@@ -159,9 +159,11 @@ class Executor:
         return self._stop.request(reason, self.k)
 
     def warm_up(self) -> None:
-        """Build the controller (its QP and distance field: several ticks of work) now, not at the first run."""
+        """Build the controller (its QP and distance field: several ticks of work) and compute one command (the
+        solvers' first call allocates), now, not at the first run's first tick; nothing is sent to the robot."""
         if self._ctrl is None:
             self._ctrl = Controller(self.kin, self.robot.read_state().q, self.perception.latest(), self.cfg)
+            self._ctrl.tick(0)
 
     # -- the loop --------------------------------------------------------------------------
 
