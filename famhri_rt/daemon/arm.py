@@ -48,7 +48,7 @@ SCENE_PERIOD = 0.05
 #: milliseconds each (tick CPU time p99 0.74 -> 0.60 ms, max 13.6 -> 2.6 ms, ticks over 1.5 ms 15 -> 0 in one
 #: put-on-plate run under SCHED_FIFO, each controller call timed; docs/daemon.md).
 LOOP_ENV = {"PYTHONMALLOC": "malloc", "MALLOC_TRIM_THRESHOLD_": "4000000000", "MALLOC_MMAP_THRESHOLD_": "4000000000",
-            "MALLOC_TOP_PAD_": str(64 << 20)}
+            "MALLOC_TOP_PAD_": str(16 << 20)}
 #: Snapshot capacity as a multiple of the first scene's state size.
 SNAPSHOT_ROOM = 4
 #: Seconds the loop may take to start (imports, world, first scene).

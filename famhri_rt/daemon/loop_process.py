@@ -58,6 +58,8 @@ SNAPSHOT_PERIOD = 10
 FIFO_PRIORITY = 20
 #: Nice value asked for when SCHED_FIFO is refused.
 NICE = -10
+#: ``mlockall`` flag: the pages mapped now.
+MCL_CURRENT = 1
 #: Idle ticks between two collections of the young generation (the loop runs with the collector off).
 GC_PERIOD = 500
 
@@ -142,11 +144,12 @@ def scheduling(pin_cpu: int | None) -> dict[str, Any]:
 
 
 def _lock_memory() -> str:
-    """Lock the process's pages in RAM, now and future ones (``mlockall(MCL_CURRENT | MCL_FUTURE)``), as
-    real-time loops do: no page of the loop is ever faulted in mid-tick. Returns ``"ok"`` or why not."""
+    """Lock the pages the process has now in RAM (``mlockall(MCL_CURRENT)``), as real-time loops do. Not
+    ``MCL_FUTURE``: it faults every later heap extension in at once, mid-tick (a 14.5 ms tick measured).
+    Returns ``"ok"`` or why not."""
     try:
         libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        if libc.mlockall(3) == 0:
+        if libc.mlockall(MCL_CURRENT) == 0:
             return "ok"
         return os.strerror(ctypes.get_errno())
     except OSError as exc:
