@@ -129,6 +129,7 @@ class Robot:
     sync: Callable[[], Any] = lambda: None
     confirmer: Any = None
     on_stage: Callable[[Any], None] | None = None
+    episode: str | None = None  # the episode's folder name (default: scenario, seed and user seed)
 
 
 def run_trial(spec: TrialSpec, agents: Agents, out_dir: str | Path | None = None,
@@ -164,7 +165,7 @@ def run_trial(spec: TrialSpec, agents: Agents, out_dir: str | Path | None = None
         result.repeated = repeated
         if out_dir is not None:
             result.episode = _write_episode(result, out_dir, s.rec, s.frames, s.detector, agents, Path(tmp),
-                                            sim_state=s.sim_state)
+                                            sim_state=s.sim_state, name=robot.episode if robot else None)
         s.frames.close()
     return result
 
@@ -262,12 +263,11 @@ def _same_looks(referred: list[Any], looks: list[Any], tol_m: float = 0.05) -> b
 
 
 def _write_episode(result: TrialResult, out_dir: str | Path, rec: Any, frames: Any, detector: Any, agents: Agents,
-                   tmp: Path, sim_state: dict[str, Any] | None = None) -> Path:
+                   tmp: Path, sim_state: dict[str, Any] | None = None, name: str | None = None) -> Path:
     """The episode of ``result`` under ``out_dir`` (format: :mod:`famhri_rt.interaction.episode`); ``sim_state``
     (:attr:`Staged.sim_state` of the attempt whose inputs are stored) goes to ``extra/sim_state.json``."""
     spec, outcome = result.spec, result.outcome
-    name = f"{spec.scenario}_seed{spec.seed}_user{spec.user_seed}"
-    ep = EpisodeWriter(out_dir, name)
+    ep = EpisodeWriter(out_dir, name or f"{spec.scenario}_seed{spec.seed}_user{spec.user_seed}")
     ep.words(rec.words)
     folder = tmp / ("try2" if result.repeated else "try1")
     ep.inputs(p for p in sorted(folder.iterdir()) if p.name != "user.json")

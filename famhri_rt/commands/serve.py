@@ -41,6 +41,8 @@ def register(subparsers: Any) -> None:
                    help=f"where episodes are stored (default ./{DEFAULT_EPISODES})")
     p.add_argument("--backend", choices=BACKENDS, default="embedded", help="language backend (default embedded)")
     p.add_argument("--no-pin", action="store_true", help="do not pin the control loop to its own CPU")
+    p.add_argument("--hard-bound-ms", type=float, default=5.0, metavar="MS",
+                   help="FLT510: one tick's compute over this stops the arm (default 5, the Panda's)")
     p.add_argument("--log-level", default="warning", choices=("debug", "info", "warning", "error"),
                    help="server log level (default warning)")
     p.set_defaults(func=run)
@@ -83,6 +85,8 @@ def run(args: argparse.Namespace) -> int:
     try:
         if not _loopback(args.host) and not args.token_file:
             raise ValueError(f"--host {args.host} is not a loopback address: give --token-file")
+        if not args.hard_bound_ms > 0:
+            raise ValueError(f"--hard-bound-ms must be > 0, got {args.hard_bound_ms}")
         token = read_token(args.token_file) if args.token_file else None
         _check_port(args.host, args.port)
         episodes = Path(args.episodes)
@@ -110,7 +114,7 @@ def run(args: argparse.Namespace) -> int:
     loading = threading.Thread(target=lambda: agents.append(Agents(args.backend)), name="agents-load")
     loading.start()  # the language model loads while the loop process starts
     try:
-        arm = Arm(args.scenario, args.seed, on_event=bus.publish, pin=not args.no_pin)
+        arm = Arm(args.scenario, args.seed, on_event=bus.publish, pin=not args.no_pin, hard_bound=args.hard_bound_ms / 1e3)
     except (ArmError, ValueError) as exc:
         sys.stderr.write(f"famhri serve: {exc}\n")
         return 2

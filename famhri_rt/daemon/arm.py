@@ -63,7 +63,7 @@ class Arm:
     """See the module docstring. ``on_event(kind, payload)`` is told of runs, e-stops and tick statistics."""
 
     def __init__(self, scenario: str, seed: int, on_event: Callable[[str, dict[str, Any]], None] | None = None,
-                 pin: bool = True) -> None:
+                 pin: bool = True, hard_bound: float = 0.005) -> None:
         import mujoco
 
         from famhri_rt.sim.world import build_world
@@ -88,7 +88,7 @@ class Arm:
         self.jobs = ctx.Process(target=loop_process.jobs_main, args=(jobs_worker, None), name="famhri-jobs", daemon=True)
         self.loop = ctx.Process(target=loop_process.main, name="famhri-loop", daemon=True,
                                 args=(scenario, seed, self.ring, self.snapshot, self.slot, self.latch, cmd_child,
-                                      jobs_loop, loop_cpu))
+                                      jobs_loop, loop_cpu, hard_bound))
         saved = {k: os.environ.get(k) for k in LOOP_ENV}
         os.environ.update(LOOP_ENV)  # read by the children's interpreter and C library at their start
         try:

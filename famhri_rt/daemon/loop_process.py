@@ -168,8 +168,9 @@ class ArmLoop:
     """The loop: world, executor, idle ticks and runs (see the module docstring)."""
 
     def __init__(self, scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: SceneSlot,
-                 latch: StopLatch, cmd: Connection, jobs: Connection) -> None:
+                 latch: StopLatch, cmd: Connection, jobs: Connection, hard_bound: float = 0.005) -> None:
         self.ring, self.snapshot, self.slot, self.latch, self.cmd, self.jobs = ring, snapshot, slot, latch, cmd, jobs
+        self.hard_bound = hard_bound
         ring.attach()
         snapshot.attach()
         self.row = np.zeros(WIDTH)
@@ -195,7 +196,7 @@ class ArmLoop:
         self.robot = MujocoPanda(self.world)
         self.channels = LoopChannels(self.slot, SimChannels(self.world))
         self.clock = LoopClock(self.robot.dt)
-        ex = self.executor = Executor(self.robot, self.channels, self.channels, self.channels, ExecutorConfig(paced=True, cpu_time=True))
+        ex = self.executor = Executor(self.robot, self.channels, self.channels, self.channels, ExecutorConfig(paced=True, cpu_time=True, hard_bound=self.hard_bound))
         ex.offload, ex.pace = PipeOffload(self.jobs), self.clock
         ex.on_tick.append(self._run_tick)
         ex.on_brake_tick.append(self._brake_tick)
@@ -322,12 +323,12 @@ def _summary(result: Any, ex: Any, tick: int) -> dict[str, Any]:
 
 
 def main(scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: StopLatch,
-         cmd: Connection, jobs: Connection, pin_cpu: int | None) -> None:
-    """Entry point of the loop process."""
+         cmd: Connection, jobs: Connection, pin_cpu: int | None, hard_bound: float = 0.005) -> None:
+    """Entry point of the loop process (``hard_bound``: FLT510's bound on one tick's compute, s)."""
     _die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the daemon decides when the loop stops
     sched = scheduling(pin_cpu)
-    loop = ArmLoop(scenario, seed, ring, snapshot, slot, latch, cmd, jobs)
+    loop = ArmLoop(scenario, seed, ring, snapshot, slot, latch, cmd, jobs, hard_bound)
     sched["mlockall"] = _lock_memory()
     cmd.send(("ready", {"scheduling": sched, "pid": os.getpid(), "scenario": scenario, "seed": seed}))
     try:

@@ -244,7 +244,8 @@ class Orchestrator:
         world = self.arm.replica
         confirmer = ApiConfirmer(job, self) if api else TellingConfirmer(
             SimConfirmer(spec.looks, hover=lambda: world.tcp_pose()[0]), job, self)
-        robot = Robot(world=world, sync=self.arm.sync, confirmer=confirmer, on_stage=stage,
+        name = f"{time.strftime('%Y%m%dT%H%M%S')}_{job.id}_{spec.scenario}_seed{spec.seed}"
+        robot = Robot(world=world, sync=self.arm.sync, confirmer=confirmer, on_stage=stage, episode=name,
                       cell=lambda frames: RemoteCell(self.arm, frames, check=job.check, on_run=self._ran))
         try:
             result = run_trial(spec, self.agents, out_dir=self.episodes, robot=robot)

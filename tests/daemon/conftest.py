@@ -24,6 +24,10 @@ from typing import Any
 import pytest
 
 START_TIMEOUT_S = 240.0
+#: FLT510's bound for the daemons under test. The deadline rule is tested deterministically elsewhere
+#: (scripted compute times, tests/executor and the fault campaign); here the API is under test, on shared
+#: machines whose host stalls are charged to the loop thread's CPU time (several ms, now and then).
+HARD_BOUND_MS = "50"
 
 
 def free_port() -> int:
@@ -42,7 +46,7 @@ class Daemon:
         self.log = episodes.parent / f"serve-{self.port}.log"
         env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
         self.proc = subprocess.Popen([sys.executable, "-m", "famhri_rt.cli", "serve", "--port", str(self.port),
-                                      "--episodes", str(episodes), *extra],
+                                      "--episodes", str(episodes), "--hard-bound-ms", HARD_BOUND_MS, *extra],
                                      stdout=self.log.open("w"), stderr=subprocess.STDOUT, env=env)
         end = time.monotonic() + START_TIMEOUT_S
         while time.monotonic() < end:
