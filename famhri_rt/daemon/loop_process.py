@@ -28,8 +28,7 @@ info)``, ``("started", run_no, tick)``, ``("done", run_no, summary)``,
 ``("estop", record)``, ``("scene", scenario, seed, error)``.
 
 Python's cyclic garbage collector is off in this process: a full collection
-stops the interpreter for milliseconds, which once cost a 7.4 ms tick
-(FLT510). The objects made at start are frozen out of the collector, and the
+stops the interpreter for milliseconds. The objects made at start are frozen out of the collector, and the
 idle loop collects the young generation every :data:`GC_PERIOD` ticks; the
 per-tick objects are freed by reference counting as before.
 
