@@ -117,6 +117,7 @@ class Arm:
         self.stats = TickStats()
         self.estops: list[dict[str, Any]] = []
         self.lost_rows = 0
+        self._drained = 0  # the last tick the drain has read
         self._lock = threading.Lock()
         self._run_no = 0
         self._run: dict[str, Any] | None = None  # the running plan's number, rows, result
@@ -247,8 +248,6 @@ class Arm:
                 self.on_event("estop", msg[1])
             elif kind == "scene":
                 self._scene_reply = {"scenario": msg[1], "seed": msg[2], "error": msg[3]}
-
-    _drained = 0
 
     def _drain(self) -> None:
         start, last_report = 0, time.monotonic()

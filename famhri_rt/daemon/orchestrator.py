@@ -177,15 +177,19 @@ class Orchestrator:
 
     # -- starting work -----------------------------------------------------------------------
 
+    def _refuse_if_busy(self) -> None:
+        """:class:`Conflict` when the arm is e-stopped, its loop is gone, or other work runs."""
+        if self.estopped:
+            raise Conflict("the arm is e-stopped: POST /reset first")
+        if not self.arm.alive:
+            raise Conflict("the control loop is not running")
+        job = self.current
+        if job is not None or self.arm.busy:
+            raise Conflict(f"busy with {job.kind} {job.id}" if job is not None else "busy with a plan")
+
     def _claim(self, kind: str, request: dict[str, Any]) -> Job:
         with self._lock:
-            if self.estopped:
-                raise Conflict("the arm is e-stopped: POST /reset first")
-            if not self.arm.alive:
-                raise Conflict("the control loop is not running")
-            if self.current is not None or self.arm.busy:
-                raise Conflict(f"busy with {self.current.kind if self.current else 'a plan'} "
-                               f"{self.current.id if self.current else ''}".strip())
+            self._refuse_if_busy()
             prefix = "i" if kind == "interaction" else "r"
             job = Job(f"{prefix}{next(self._ids)}", kind, request)
             self.jobs[job.id] = job
@@ -265,10 +269,7 @@ class Orchestrator:
         from famhri_rt.dsl.analysis import analyse
         from famhri_rt.sim.executor_channels import SimChannels
 
-        if self.estopped:
-            raise Conflict("the arm is e-stopped: POST /reset first")
-        if self.current is not None or self.arm.busy:
-            raise Conflict("busy")
+        self._refuse_if_busy()  # before linting; checked again when the run is claimed
         scene = SimChannels(self.arm.sync()).latest()
         result = analyse(text, scene)
         if not result.ok or result.plan is None:
@@ -293,8 +294,8 @@ class Orchestrator:
             effects = intended_effects(bind_pixels(plan, scene), scene)
             verdicts = judge.judge(effects, completed=run.completed) if run.completed and effects else []
             job.result = {"state": "completed" if run.completed else "stopped", "steps_done": run.steps_done,
-                          "steps": len(plan.steps), "faults": [_fault(f) for f in run.faults],
-                          "stop_violations": [_fault(f) for f in run.stop_violations],
+                          "steps": len(plan.steps), "faults": [f.to_json() for f in run.faults],
+                          "stop_violations": [f.to_json() for f in run.stop_violations],
                           "metrics": run.metrics, "effects": [v.to_json() for v in verdicts]}
             job.state = job.result["state"]
         except ArmError as exc:
@@ -304,7 +305,7 @@ class Orchestrator:
 
     def _ran(self, run: Any) -> None:
         if run.faults:
-            self.last_fault = _fault(run.faults[0])
+            self.last_fault = run.faults[0].to_json()
             self.publish("fault", self.last_fault)
 
     def _end(self, job: Job) -> None:
@@ -396,9 +397,6 @@ class Orchestrator:
         if job is None:
             return None
         faults = (job.result or {}).get("faults") or []
-        codes = ", ".join(f"{f['code']} {f['detail']}".strip() for f in faults if isinstance(f, dict))
+        codes = ", ".join(f"{f['code']} {f.get('detail', '')}".strip() for f in faults if isinstance(f, dict))
         return f"{job.kind} {job.id} ended {job.state}" + (f" ({codes})" if codes else "")
 
-
-def _fault(f: Any) -> dict[str, Any]:
-    return {"code": f.code, "tick": f.tick, "values": f.values, "detail": f.detail}

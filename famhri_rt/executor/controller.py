@@ -67,21 +67,12 @@ class Controller:
     def __init__(self, kin: PandaKinematics, q0: np.ndarray, scene: Scene, cfg: ExecutorConfig) -> None:
         self.kin, self.cfg = kin, cfg
         self.ik = DiffIK(kin, cfg.diffik)
-        self.filter = JointFilter(q0, cfg.dt)
         self.field = DistanceField(kin, panda_proxies(), cfg.diffik.dampers.d_influence)
-        self.monitor = JointMonitor(cfg.dt)
-        self.monitor.seed(np.zeros(7))
-        pose = kin.tcp_pose(q0)
-        self.reference = CartesianReference(CartesianState.at_rest(pose.translation, pose.rotation), cfg.dt, cfg.motion)
-        self.q_nom = np.array(q0, dtype=float)
-        self.exclude: frozenset[str] = frozenset()
-        self.gripper_width = 0.08
         self._rows = DamperRows.empty(max(cfg.diffik.max_collision_rows, 1), kin.nq)
         self._v_max = min(cfg.speed_factor * cfg.motion.v_max, 1.7)  # m/s, the Cartesian speed monitor's bound
         self._tcp_p = kin.data.oMf[kin.tcp_id].translation  # live view
         self.obstacles: list[Obstacle] = []
-        self.inject = LoopInjection()
-        self.set_scene(scene)
+        self.restart(q0, scene)
 
     def restart(self, q0: np.ndarray, scene: Scene) -> None:
         """Begin a new run at rest at ``q0``: a new jerk filter, joint monitor and reference; the QP and the
@@ -94,7 +85,7 @@ class Controller:
         pose = kin.tcp_pose(q0)
         self.reference = CartesianReference(CartesianState.at_rest(pose.translation, pose.rotation), cfg.dt, cfg.motion)
         self.q_nom = np.array(q0, dtype=float)
-        self.exclude = frozenset()
+        self.exclude: frozenset[str] = frozenset()
         self.gripper_width = 0.08
         self.inject = LoopInjection()
         self.set_scene(scene)

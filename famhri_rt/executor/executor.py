@@ -69,7 +69,7 @@ from famhri_rt.safety.stale_scene import SceneFreshness
 from famhri_rt.safety.stale_sensor import StaleSensorMonitor
 from famhri_rt.safety.tracking import TrackingMonitor
 from famhri_rt.skills.advance import advance
-from famhri_rt.skills.compile import LIQUID, SkillError, compile_step
+from famhri_rt.skills.compile import LIQUID, SkillError
 from famhri_rt.skills.free_spot import NoFreeSpot
 from famhri_rt.skills.segment import Segment
 
@@ -78,7 +78,7 @@ from .clock import SimClock, WallClock
 from .config import ExecutorConfig
 from .controller import Controller
 from .injection import LoopInjection
-from .offload import Offload
+from .offload import Offload, run_job
 from .recorder import Recorder
 from .retarget import moved, step_targets
 from .segment_check import SegmentChecker
@@ -282,7 +282,7 @@ class Executor:
         :attr:`offload`, in another process while the loop holds the arm still, one tick at a time (a stop
         request, a fault or a stale scene during the wait stops as in any tick)."""
         if self.offload is None:
-            return compile_step(*args) if job == "compile" else self.checker.check(*args)  # type: ignore[arg-type]
+            return run_job(job, args, self.checker)
         ticket = self.offload.submit(job, args)
         while True:
             done, value = self.offload.poll(ticket)
