@@ -40,7 +40,8 @@ Trials
 Timing
 ------
 "One alignment" is the :func:`align` call against the robot frame prepared
-when it arrived (:func:`prepare_robot_view`, once per layout, timed apart as
+when it arrived (:func:`prepare_robot_view`, once per layout, with the
+windows and kd-trees of every twin category's detections, timed apart as
 "robot frame"): what a running system pays between the end of a word and the
 answer. The same process also runs, on every trial, the path this issue
 started from (the reference): the one-shot ``align(human_rgb, robot_rgb,
@@ -245,7 +246,9 @@ def run_world(scenario: str, seed: int, plan: list[int], rng: np.random.Generato
         robot_rgb = cache.rgb("robot", "robot")
         robot_dets = detect(world, cache.segmentation("robot", "robot_seg"))
         t0 = time.perf_counter()
-        view = prepare_robot_view(robot_rgb, params)
+        groups = [[Candidate(d.id, d.box, d.mask) for d in robot_dets if d.category == c]
+                  for c in sorted({c for cs in TWIN_CATEGORIES.values() for c in cs})]
+        view = prepare_robot_view(robot_rgb, params, candidates=groups)
         stats.frame_ms.append((time.perf_counter() - t0) * 1e3)
         ref_feats = None
         if reference:

@@ -60,6 +60,51 @@ class GripperCommand:
 
 
 @runtime_checkable
+class Brakes(Protocol):
+    """The joints' holding brakes, which a backend may offer besides :class:`RobotBackend`.
+
+    The executor engages them once a stop for a fault of the drive chain (the
+    joints cannot follow, or their readings went stale) has brought the command
+    to rest: a servo that cannot be trusted to hold must not be the only thing
+    holding the arm. A run releases them before it starts.
+    """
+
+    @property
+    def brakes_engaged(self) -> bool:
+        """Whether the brakes hold the joints."""
+        ...
+
+    def engage_brakes(self) -> None:
+        """Lock every arm joint where it is."""
+        ...
+
+    def release_brakes(self) -> None:
+        """Free the joints again."""
+        ...
+
+
+class BrakesPassThrough:
+    """For a backend that wraps another (``self.inner``): its :class:`Brakes`, passed through."""
+
+    inner: object
+
+    @property
+    def brakes_engaged(self) -> bool:
+        """The inner backend's brakes (False without any)."""
+        return bool(getattr(self.inner, "brakes_engaged", False))
+
+    def engage_brakes(self) -> None:
+        """Pass through (nothing without brakes)."""
+        if isinstance(self.inner, Brakes):
+            self.inner.engage_brakes()
+
+    def release_brakes(self) -> None:
+        """Pass through (nothing without brakes)."""
+        if isinstance(self.inner, Brakes):
+            self.inner.release_brakes()
+
+
+@runtime_checkable
 class RobotBackend(Protocol):
     """What a robot (simulated or real) offers the control loop."""
 

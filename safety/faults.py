@@ -72,7 +72,7 @@ FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT513_TRAJECTORY_GENERATION, _E, "Ruckig failed to generate the reference or the filter"),
     FaultInfo(FLT514_UNPLANNED_CONTACT, _E, "a robot link or the held object touched something it may not"),
     FaultInfo(FLT515_SEGMENT_TIMEOUT, _E, "a motion segment did not finish in its time"),
-    FaultInfo(FLT516_GRASP_MISSED, _E, "the fingers closed on nothing: the grasp missed"),
+    FaultInfo(FLT516_GRASP_MISSED, _E, "the grasp missed: the fingers closed on nothing, or not onto the object"),
     FaultInfo(FLT517_STEP_NOT_EXECUTABLE, _E, "a step could not be turned into motion (target gone, no free spot)"),
     FaultInfo(FLT518_SWEPT_COLLISION, _E, "refused before moving: the exact meshes would collide along the segment"),
     FaultInfo(FLT519_SEGMENT_UNREACHABLE, _E, "refused before moving: the segment's end pose has no IK solution within the limits"),

@@ -32,7 +32,7 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from famhri_rt.robot import GripperCommand, JointCommand, RobotBackend, RobotState
+from famhri_rt.robot import BrakesPassThrough, GripperCommand, JointCommand, RobotBackend, RobotState
 from famhri_rt.safety.limits import PANDA
 
 from . import panda_model
@@ -68,6 +68,11 @@ def _body_id(world: World, target: str) -> int:
         raise ValueError(f"push: no body {target!r} in the simulated world; robot links are "
                          f"{', '.join(b for b in bodies if b.startswith('panda_'))} (the hand is part of panda_link7), "
                          f"objects are {', '.join(world.objects)}") from None
+
+
+def body_position(world: World, target: str) -> np.ndarray:
+    """Base-frame position (m) of the body of ``target`` (an object, a Panda link, or a part merged into link 7)."""
+    return world.data.xpos[_body_id(world, target)].copy()
 
 
 def push(world: World, target: str, force: tuple[float, float, float],
@@ -123,7 +128,7 @@ def move_object(world: World, object_id: str, position: tuple[float, float, floa
     mujoco.mj_forward(world.model, world.data)
 
 
-class FaultySensors:
+class FaultySensors(BrakesPassThrough):
     """A robot interface whose readings lie: bias, noise, or a frozen (stale) state.
 
     ``q_bias`` (rad, 7) is added to every reading; ``q_noise`` (rad, standard

@@ -35,28 +35,18 @@ from famhri_rt.alignment.box_votes import count_box_votes
 from famhri_rt.alignment.combine import combine
 from famhri_rt.alignment.features import Features, to_gray
 from famhri_rt.alignment.footprint import footprint
-from famhri_rt.alignment.geometry import (
-    Rect,
-    box_contains,
-    merge_windows,
-    window_around,
-)
+from famhri_rt.alignment.geometry import Rect, box_contains, window_around
 from famhri_rt.alignment.inputs import Candidate, Target
 from famhri_rt.alignment.matching import Matches
 from famhri_rt.alignment.params import AlignmentParams, MatchPass
 from famhri_rt.alignment.plane import PlaneFit, fit_table_plane, plane_evidence
 from famhri_rt.alignment.result import AlignmentResult, Evidence
-from famhri_rt.alignment.robot_view import PreparedRobotView, default_backend
+from famhri_rt.alignment.robot_view import PreparedRobotView, default_backend, robot_windows
 
 __all__ = ["RobotFeatures", "align", "robot_features", "robot_windows"]
 
 #: Robot-frame features, one set per pass of ``params.passes`` (see :func:`robot_features`).
 RobotFeatures = tuple[Features, ...]
-
-
-def robot_windows(shape: tuple[int, ...], candidates: Sequence[Candidate], mp: MatchPass) -> list[Rect]:
-    """Disjoint windows covering the context squares of pass ``mp`` around every candidate box (px)."""
-    return merge_windows(window_around(c.box, mp.robot_grow, mp.robot_min_half, shape) for c in candidates)
 
 
 def _in_windows(points: np.ndarray, rects: Sequence[Rect]) -> np.ndarray:

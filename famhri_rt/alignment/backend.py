@@ -25,7 +25,10 @@ from famhri_rt.alignment.features import SIFT_OFFSET, Features, detect_features
 from famhri_rt.alignment.geometry import Rect
 from famhri_rt.alignment.matching import KnnIndex, Matches, descriptor_norm, match_features
 
-__all__ = ["MatcherBackend", "OrbBackend", "SiftBackend"]
+__all__ = ["MAX_INDEXES", "MatcherBackend", "OrbBackend", "SiftBackend"]
+
+#: Robot sets whose kd-trees a :class:`SiftBackend` keeps (the windows of every category of a few frames).
+MAX_INDEXES: int = 32
 
 
 @runtime_checkable
@@ -59,6 +62,9 @@ class SiftBackend:
             on low-contrast, foreshortened texture).
         octave_layers: scales per octave (OpenCV default 3).
         max_features: keypoints kept per window, strongest first (0 keeps all).
+
+    The kd-trees of the robot sets matched (or :meth:`prepare`-d) are kept, up
+    to ``MAX_INDEXES`` sets, the oldest dropped first.
     """
 
     ratio: float = 0.8
@@ -70,7 +76,7 @@ class SiftBackend:
     name: str = "sift"
     _detector: cv2.SIFT = field(init=False, repr=False)
     _dense: cv2.SIFT = field(init=False, repr=False)
-    _index: KnnIndex | None = field(default=None, init=False, repr=False)
+    _indexes: dict[int, KnnIndex] = field(default_factory=dict, init=False, repr=False)
 
     def __post_init__(self) -> None:
         self._detector = cv2.SIFT_create(nfeatures=self.max_features, nOctaveLayers=self.octave_layers,
@@ -84,18 +90,28 @@ class SiftBackend:
         return detect_features(self._dense if dense else self._detector, gray, rect, scale, tilt, "l2", root=True,
                                offset=SIFT_OFFSET)
 
+    def prepare(self, robot: Features) -> None:
+        """Build the kd-trees of the robot set ``robot`` now (when its frame arrives), for :meth:`match`."""
+        self._index_of(robot).build()
+
     def match(self, human: Features, robot: Features) -> Matches:
         """Ratio test (and mutual check) on RootSIFT distances.
 
-        The kd-trees of the last robot set matched are kept: the tilts of a
+        The kd-trees of a robot set are built once and kept: the tilts of a
         pass, and the targets of one category against a prepared robot view
         (which hands out the same window subset), search them without a rebuild.
         """
-        index = self._index
+        return match_features(human, robot, self.ratio, self.mutual, self._index_of(robot))
+
+    def _index_of(self, robot: Features) -> KnnIndex:
+        """The kept :class:`KnnIndex` over ``robot.descriptors`` (the same array object), or a new one."""
+        index = self._indexes.get(id(robot.descriptors))
         if index is None or index.train is not robot.descriptors:
             index = KnnIndex(robot.descriptors, descriptor_norm(robot))
-            self._index = index
-        return match_features(human, robot, self.ratio, self.mutual, index)
+            if len(self._indexes) >= MAX_INDEXES:
+                del self._indexes[next(iter(self._indexes))]
+            self._indexes[id(robot.descriptors)] = index
+        return index
 
 
 @dataclass

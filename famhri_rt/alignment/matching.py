@@ -84,6 +84,10 @@ class KnnIndex:
         self.norm = norm
         self._matcher: cv2.DescriptorMatcher | None = None
 
+    def build(self) -> None:
+        """Build the search structure now (it is otherwise built by the first :meth:`knn`)."""
+        self._built()
+
     def _built(self) -> cv2.DescriptorMatcher:
         if self._matcher is None:
             if self.norm == cv2.NORM_L2 and len(self.train) >= FLANN_MIN_TRAIN:

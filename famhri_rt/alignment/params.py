@@ -78,10 +78,14 @@ class MatchPass:
 #: pass's human window is matched at scale 0.5 (SIFT's doubling brings it back
 #: to the glasses' own resolution: a quarter of the pixels of scale 1.0, a
 #: third of the keypoints); the second pass's window is resampled to at most
-#: 600 px. Both kept every angle's rate of ``bench_alignment.py`` (issue 13).
+#: 600 px and tries the half-width tilt first: a view that the first pass could
+#: not match is mostly a steep one, and the tilt costs half the untilted
+#: window (``bench_alignment.py --trials 40``, seeds 0-2: the same answers at
+#: every angle, half as many calls over 150 ms). Both kept every angle's rate
+#: of ``bench_alignment.py`` (issue 13).
 DEFAULT_PASSES: tuple[MatchPass, ...] = (
     MatchPass(robot_scale=0.5, human_scale=0.5, human_min_half=160.0, tilts=(1.0, 0.5, 0.3)),
-    MatchPass(robot_scale=0.7, human_scale=1.0, human_min_half=250.0, tilts=(1.0, 0.5, 0.3), dense=True,
+    MatchPass(robot_scale=0.7, human_scale=1.0, human_min_half=250.0, tilts=(0.5, 1.0, 0.3), dense=True,
               robot_grow=8.0, robot_min_half=300.0, human_max_side=600.0),
 )
 

@@ -14,7 +14,10 @@ motion:
   column ``u`` so that the keypoints of a window are found by two binary
   searches instead of a test of every keypoint;
 * the window subsets already asked for (one per pass and set of windows),
-  kept for the next target of the same category in the same frame.
+  kept for the next target of the same category in the same frame;
+* with the robot-view detections of each category (``candidates``), those
+  subsets and their search structures (the backend's kd-trees) made ahead,
+  so that an alignment against the frame starts matching at once.
 
 A pass's features are computed on first use unless the view is built with
 ``eager=True`` (what a running system does when the frame arrives: the
@@ -25,7 +28,7 @@ raises :class:`~famhri_rt.alignment.errors.InputError`.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -33,10 +36,11 @@ import numpy as np
 from famhri_rt.alignment.backend import MatcherBackend, SiftBackend
 from famhri_rt.alignment.errors import InputError
 from famhri_rt.alignment.features import Features, to_gray
-from famhri_rt.alignment.geometry import Rect
-from famhri_rt.alignment.params import AlignmentParams
+from famhri_rt.alignment.geometry import Rect, merge_windows, window_around
+from famhri_rt.alignment.inputs import Candidate
+from famhri_rt.alignment.params import AlignmentParams, MatchPass
 
-__all__ = ["PreparedRobotView", "default_backend", "prepare_robot_view"]
+__all__ = ["PreparedRobotView", "default_backend", "prepare_robot_view", "robot_windows"]
 
 _DEFAULT_BACKEND: SiftBackend | None = None
 
@@ -49,6 +53,11 @@ def default_backend(backend: MatcherBackend | None = None) -> MatcherBackend:
     if _DEFAULT_BACKEND is None:
         _DEFAULT_BACKEND = SiftBackend()
     return _DEFAULT_BACKEND
+
+
+def robot_windows(shape: tuple[int, ...], candidates: Sequence[Candidate], mp: MatchPass) -> list[Rect]:
+    """Disjoint windows covering the context squares of pass ``mp`` around every candidate box (px)."""
+    return merge_windows(window_around(c.box, mp.robot_grow, mp.robot_min_half, shape) for c in candidates)
 
 
 @dataclass
@@ -116,6 +125,17 @@ class PreparedRobotView:
         pf.windows[key] = out
         return out
 
+    def warm(self, candidates: Sequence[Candidate]) -> None:
+        """Make ahead, for one category's robot-view detections ``candidates``, every pass's window subset
+        and its search structure (the backend's ``prepare``, when it has one: :class:`SiftBackend`'s kd-trees)."""
+        if len(candidates) < 2 or not self.gray.size:
+            return  # one candidate or none: align decides without matching
+        prepare = getattr(self.backend, "prepare", None)
+        for k, mp in enumerate(self.params.passes):
+            feats = self.features_in(k, robot_windows(self.gray.shape, candidates, mp))
+            if prepare is not None and len(feats):
+                prepare(feats)
+
     def _pass(self, k: int) -> _PassFeatures:
         if not 0 <= k < len(self.params.passes):
             raise InputError(f"pass {k} does not exist (the params have {len(self.params.passes)})")
@@ -131,12 +151,15 @@ class PreparedRobotView:
 
 
 def prepare_robot_view(robot_image: np.ndarray, params: AlignmentParams | None = None,
-                       backend: MatcherBackend | None = None, eager: bool = True) -> PreparedRobotView:
+                       backend: MatcherBackend | None = None, eager: bool = True,
+                       candidates: Iterable[Sequence[Candidate]] = ()) -> PreparedRobotView:
     """Prepare the robot frame ``robot_image`` (RGB or gray) for :func:`~famhri_rt.alignment.align`.
 
     Call it when the frame arrives; ``eager`` computes every pass's features
-    now (else on first use). Raises :class:`InputError` on an image that is
-    not ``(H, W)`` or ``(H, W, 3|4)``.
+    now (else on first use). ``candidates``: the frame's detections, one
+    sequence per category, whose windows are made ready too
+    (:meth:`PreparedRobotView.warm`). Raises :class:`InputError` on an image
+    that is not ``(H, W)`` or ``(H, W, 3|4)``.
     """
     params = params or AlignmentParams()
     img = np.asarray(robot_image)
@@ -145,4 +168,6 @@ def prepare_robot_view(robot_image: np.ndarray, params: AlignmentParams | None =
     if eager and gray.size:
         for k in range(len(params.passes)):
             view.pass_features(k)
+    for group in candidates:
+        view.warm(group)
     return view

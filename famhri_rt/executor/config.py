@@ -48,6 +48,9 @@ class ExecutorConfig:
       exceeds the threshold (:mod:`famhri_rt.safety.stale_sensor`);
     - ``scene_max_age`` (s): FLT525 when no new scene arrived for longer while a
       move runs or a step is compiled (:mod:`famhri_rt.safety.stale_scene`);
+    - ``grasp_width_margin`` (m): FLT516 when the fingers settle at a grasp
+      wider than the object's widest horizontal extent plus this (they did
+      not close onto it);
     - ``lost_width_margin``, ``lost_offset_margin`` (m): FLT524 when the fingers
       close that much further than at the grasp, or the perceived held object
       sits that much further from the TCP (:mod:`famhri_rt.safety.lost_object`).
@@ -82,5 +85,6 @@ class ExecutorConfig:
     stale_ticks: int = STALE_TICKS
     stale_motion_speed: float = MOTION_SPEED
     scene_max_age: float = SCENE_MAX_AGE
+    grasp_width_margin: float = 0.005
     lost_width_margin: float = WIDTH_MARGIN
     lost_offset_margin: float = OFFSET_MARGIN

@@ -10,7 +10,8 @@ segment runs in the fixed-rate loop until it is done:
 - ``move``: the reference is finished and the commanded TCP is within the
   position and rotation tolerances (timeout: planned length / speed + slack);
 - ``gripper``: the fingers have not moved for ``gripper_settle`` s (a grasp
-  that closes to under 5 mm has missed, FLT516);
+  that closes to under 5 mm has missed, and one that stays wider than the object did not close on it:
+  FLT516);
 - ``wait``: its duration has passed.
 
 A move whose TCP lags its reference by more than ``blocked_lag`` while a
@@ -57,11 +58,12 @@ from famhri_rt.collision.swept import SweptChecker
 from famhri_rt.ik.pose_ik import FastPoseIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.kinematics.so3 import log3
-from famhri_rt.robot import GripperCommand, JointCommand, RobotBackend
+from famhri_rt.robot import Brakes, GripperCommand, JointCommand, RobotBackend
 from famhri_rt.safety.deadline import DeadlineMonitor
 from famhri_rt.safety.faults import (FLT514_UNPLANNED_CONTACT, FLT515_SEGMENT_TIMEOUT, FLT516_GRASP_MISSED,
                                      FLT517_STEP_NOT_EXECUTABLE, FLT518_SWEPT_COLLISION, FLT519_SEGMENT_UNREACHABLE,
-                                     FLT520_PATH_BLOCKED, FLT521_EXTERNAL_STOP, Fault)
+                                     FLT520_PATH_BLOCKED, FLT521_EXTERNAL_STOP, FLT522_TRACKING_ERROR,
+                                     FLT523_STALE_SENSOR, Fault)
 from famhri_rt.safety.lost_object import LostObjectMonitor
 from famhri_rt.safety.monitors import JointMonitor
 from famhri_rt.safety.safe_stop import SafeStop, StopReport
@@ -85,6 +87,8 @@ from .segment_check import SegmentChecker
 from .stop_request import StopRequest
 
 ROBOT_PREFIX = "panda_"
+#: Faults of the drive chain, after whose stop the joint brakes hold the arm (see :meth:`Executor._safe_stop`).
+BRAKE_AT_REST: frozenset[str] = frozenset({FLT522_TRACKING_ERROR, FLT523_STALE_SENSOR})
 
 
 @dataclass
@@ -179,6 +183,8 @@ class Executor:
         cfg = self.cfg
         scene = self.perception.latest()
         plan = bind_pixels(plan, scene)  # pixels name what the camera saw at the start, not a later view
+        if isinstance(self.robot, Brakes) and self.robot.brakes_engaged:
+            self.robot.release_brakes()  # a new run: the last stop's brakes are let go
         st = self.robot.read_state()
         self.measured = st
         if self._ctrl is None:
@@ -469,11 +475,25 @@ class Executor:
             self.ctrl.gripper_width = w
             still = still + 1 if abs(w - last) < cfg.gripper_still * cfg.dt else 0
             last = w
-        if seg.name == "grasp" and last < 0.005:
-            raise _Stopped(Fault(FLT516_GRASP_MISSED, self.k, {"gripper_width": last}))
+        if seg.name == "grasp":
+            self._check_grasp(seg.holding, last)
         self.held = seg.holding
         if seg.name == "grasp" and seg.holding is not None:
             self._watch_held(seg.holding, last)
+
+    def _check_grasp(self, oid: str | None, width: float) -> None:
+        """FLT516 when the settled finger distance ``width`` (m) shows no grasp: closed to under 5 mm (on
+        nothing), or still wider than ``oid``'s widest horizontal extent plus ``grasp_width_margin`` (the
+        fingers did not close onto it: a jammed or failed drive)."""
+        if width < 0.005:
+            raise _Stopped(Fault(FLT516_GRASP_MISSED, self.k, {"gripper_width": width}, "the fingers closed on nothing"))
+        o = self._scene.object(oid) if oid is not None else None
+        if o is None:
+            return
+        span = o.size[0] if o.shape == "cylinder" else math.hypot(o.size[0], o.size[1])
+        if width > span + self.cfg.grasp_width_margin:
+            raise _Stopped(Fault(FLT516_GRASP_MISSED, self.k, {"gripper_width": width, "object_width": span},
+                                 f"the fingers did not close onto {oid}"))
 
     def _watch_held(self, oid: str, width: float) -> None:
         """Start the lost-object rule for ``oid`` grasped at finger width ``width`` (m)."""
@@ -492,7 +512,12 @@ class Executor:
     # -- stop ------------------------------------------------------------------------------
 
     def _safe_stop(self, fault: Fault, hold: float = 0.2) -> tuple[StopReport, list[Fault]]:
-        """Brake to rest within the limits, hold ``hold`` s; returns the report and any limit broken on the way."""
+        """Brake to rest within the limits, hold ``hold`` s; returns the report and any limit broken on the way.
+
+        After a fault of the drive chain (``BRAKE_AT_REST``: the joints cannot follow, or their readings went
+        stale), the joint brakes are engaged once the command is at rest, when the robot has them
+        (:class:`~famhri_rt.robot.Brakes`): the servo is then not trusted to hold the arm.
+        """
         cfg = self.cfg
         stop = SafeStop(fault, self.ctrl.state, self.k, cfg.dt)
         monitor = JointMonitor(cfg.dt)
@@ -514,6 +539,8 @@ class Executor:
                 hook(self.k)
             self.k += 1
             rest_for = rest_for + 1 if stop.at_rest else 0
+            if rest_for == 1 and fault.code in BRAKE_AT_REST and isinstance(self.robot, Brakes):
+                self.robot.engage_brakes()
         return stop.report(), violations
 
 

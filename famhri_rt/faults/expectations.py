@@ -15,7 +15,9 @@ The codes are those of :mod:`famhri_rt.safety.faults`: FLT522 tracking error,
 FLT523 stale sensor (K = ``ExecutorConfig.stale_ticks`` ticks), FLT524 lost
 object, FLT525 stale scene, FLT521 external stop. Where the physics proves a
 row wrong, the row changes here with the reason in ``note``; a detection is
-never loosened to fit.
+never loosened to fit. A row may hold ``variants``: the row for the cases
+whose injection detail has a given value (the 100 N push on ``panda_link4``,
+the pads at friction 0.002), found by :meth:`Expectation.for_injection`.
 """
 
 from __future__ import annotations
@@ -42,6 +44,15 @@ class Expectation:
     within_ticks: int | None = None
     retarget: bool = False
     note: str = ""
+    variants: tuple[tuple[str, object, Expectation], ...] = ()
+
+    def for_injection(self, injection: dict[str, object]) -> Expectation:
+        """The row that applies to a case injected with ``injection`` (the record's detail): the first
+        ``(key, value, row)`` of ``variants`` whose key has that value, else this row."""
+        for key, value, row in self.variants:
+            if injection.get(key) == value:
+                return row
+        return self
 
 
 _ROWS: tuple[Expectation, ...] = (
@@ -50,8 +61,21 @@ _ROWS: tuple[Expectation, ...] = (
                 "stop", ("FLT520", "FLT507", "FLT514")),
     Expectation("push_light", "push of 10 N or 40 N for 0.2 s on panda_link7 or panda_link4",
                 "recovers; the plan completes and its effects hold", "complete"),
-    Expectation("push_hard", "push of 100 N for 0.2 s", "tracking-error fault; safe stop", "stop", ("FLT522",)),
-    Expectation("slip", "pad friction dropped to 0.05 during a carry", "lost-object fault", "stop", ("FLT524",)),
+    Expectation("push_hard", "push of 100 N for 0.2 s",
+                "on panda_link7, across the arm: tracking-error fault; safe stop. On panda_link4: recovers, completes",
+                "stop", ("FLT522",),
+                note="physics: 100 N on the elbow's short lever loads the shoulder as 40 N on the hand (5.1 mrad, "
+                     "under the 8.5 mrad bound that 40 N on the hand needs), and it recovers like that push; "
+                     "along the arm a push on the hand presses on the links, not the joints (docs/faults.md)",
+                variants=(("link", "panda_link4", Expectation(
+                    "push_hard", "push of 100 N for 0.2 s on panda_link4", "recovers; completes", "complete")),)),
+    Expectation("slip", "pad friction dropped to 0.05 during a carry",
+                "0.05: completes (the grip holds); 0.002: lost-object fault", "complete",
+                note="physics: two pads squeezing with 70 N at friction 0.05 give 7 N against the 0.8 N fruit "
+                     "and 1.5 N cup; below 0.006 the weight wins, so the campaign also drops it to 0.002",
+                variants=(("friction", 0.002, Expectation(
+                    "slip", "pad friction dropped to 0.002 during a carry", "lost-object fault", "stop",
+                    ("FLT524",))),)),
     Expectation("weak_joint", "joint 2 or 4 weakened to 10 % torque", "tracking-error fault", "stop", ("FLT522",)),
     Expectation("jammed_gripper", "jammed gripper at the grasp", "FLT516", "stop", ("FLT516",)),
     Expectation("moved_target", "target moved 5 cm before the grasp", "re-targeted, completes", "complete",

@@ -25,6 +25,8 @@ LIGHT_PUSHES: tuple[tuple[float, str], ...] = ((10.0, "panda_link7"), (40.0, "pa
                                                (40.0, "panda_link7"), (10.0, "panda_link4"))
 PUSH_DURATION_TICKS = 200  # 0.2 s at 1 kHz
 HARD_PUSH_N = 100.0
+#: Pad frictions of the slip, cycled by variant: the issue's 0.05 (the grip holds) and 0.002 (it does not).
+SLIP_FRICTIONS: tuple[float, ...] = (0.05, 0.002)
 OBSTACLE = "obstacle_1"
 OBSTACLE_AHEAD_M = 0.12
 TARGET_SHIFT_M = 0.05
@@ -58,9 +60,16 @@ def obstacle(ctx: FaultContext) -> None:
     ctx.detail.update(position_m=[round(v, 4) for v in pos])
 
 
-def _push(ctx: FaultContext, force: float, link: str) -> None:
+def _push(ctx: FaultContext, force: float, link: str, across: bool = False) -> None:
+    """Push ``link`` horizontally with ``force`` (N) for 0.2 s: in a seeded direction, or with ``across``
+    perpendicular to the horizontal line from the base to the link (seeded sign), where the push loads the joints
+    with its whole lever instead of pressing along the arm."""
     f = _sim_faults()
-    angle = float(ctx.rng.uniform(0.0, 2.0 * math.pi))
+    if across:
+        x, y = f.body_position(ctx.world, link)[:2]
+        angle = math.atan2(y, x) + (0.5 * math.pi if ctx.rng.uniform() < 0.5 else -0.5 * math.pi)
+    else:
+        angle = float(ctx.rng.uniform(0.0, 2.0 * math.pi))
     vec = (force * math.cos(angle), force * math.sin(angle), 0.0)
     f.push(ctx.world, link, vec)
     ctx.later(PUSH_DURATION_TICKS, lambda: f.clear_push(ctx.world, link))
@@ -74,15 +83,19 @@ def push_light(ctx: FaultContext) -> None:
 
 
 def push_hard(ctx: FaultContext) -> None:
-    """A horizontal push of 100 N for 0.2 s on link 7 or link 4 (alternating by variant)."""
-    _push(ctx, HARD_PUSH_N, ("panda_link7", "panda_link4")[ctx.variant % 2])
+    """A horizontal push of 100 N for 0.2 s: across the arm on link 7, or in a seeded direction on link 4
+    (alternating by variant)."""
+    link = ("panda_link7", "panda_link4")[ctx.variant % 2]
+    _push(ctx, HARD_PUSH_N, link, across=link == "panda_link7")
 
 
 def slip(ctx: FaultContext) -> None:
-    """Drop the finger pads' sliding friction to 0.05: the held object slips."""
-    _sim_faults().set_grip_friction(ctx.world, 0.05)
+    """Drop the finger pads' sliding friction to 0.05, or to 0.002 (alternating by variant): at 0.002 the
+    held object slips out."""
+    mu = SLIP_FRICTIONS[ctx.variant % len(SLIP_FRICTIONS)]
+    _sim_faults().set_grip_friction(ctx.world, mu)
     ctx.injected_thing = ctx.held_at_injection
-    ctx.detail.update(friction=0.05, held=ctx.held_at_injection)
+    ctx.detail.update(friction=mu, held=ctx.held_at_injection)
 
 
 def weak_joint(ctx: FaultContext) -> None:

@@ -76,6 +76,6 @@ def stop_reasons(rec: CaseRecord) -> list[str]:
 def judge(rec: CaseRecord) -> CaseRecord:
     """Set ``rec.as_expected`` and ``rec.why`` from its fault's row; returns ``rec``."""
     exp = EXPECTATIONS.get(rec.fault)
-    rec.why = [f"no expectation for fault {rec.fault!r}"] if exp is None else reasons(rec, exp)
+    rec.why = [f"no expectation for fault {rec.fault!r}"] if exp is None else reasons(rec, exp.for_injection(rec.injection))
     rec.as_expected = not rec.why
     return rec

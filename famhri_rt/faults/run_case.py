@@ -14,8 +14,9 @@ the intended effects are judged by the simulation's predicates; the stop
 from the stop log: commanded speed, acceleration and jerk against
 :data:`famhri_rt.safety.limits.PANDA`, and the contact pairs, of which those
 that involve the robot or the held object and are neither adjacent links,
-the segment's planned contacts, liquid, nor the injected thing are
-unplanned. The record is judged (:mod:`.judge`).
+the segment's planned contacts, liquid, nor the injected thing (nor the
+injected thing's own with anything but the robot: a slipped object falling
+on a plate) are unplanned. The record is judged (:mod:`.judge`).
 
 :func:`run_case` never raises: an exception of the campaign's own becomes
 the record's ``error``. With ``case.plots``, an unexpected case's record
@@ -60,8 +61,12 @@ def _adjacent(a: str, b: str) -> bool:
     return na.isdigit() and nb.isdigit() and abs(int(na) - int(nb)) <= 1
 
 
-def unplanned(pairs: list[list[Any]], allowed: set[str], held: str | None) -> list[list[Any]]:
-    """The pairs ``[a, b, force]`` that touch what they may not (see the module docstring)."""
+def unplanned(pairs: list[list[Any]], allowed: set[str], held: str | None,
+              injected: str | None = None) -> list[list[Any]]:
+    """The pairs ``[a, b, force]`` that touch what they may not (see the module docstring).
+
+    ``injected``: the thing the fault put into play (an obstacle, an object slipping out of the hand); the
+    robot may touch it, and whatever it touches apart from the robot is its own doing."""
     out = []
     for a, b, force in pairs:
         ra, rb = a.startswith(ROBOT_PREFIX), b.startswith(ROBOT_PREFIX)
@@ -71,6 +76,8 @@ def unplanned(pairs: list[list[Any]], allowed: set[str], held: str | None) -> li
             continue
         if ra or rb:
             other = b if ra else a
+        elif injected is not None and injected in (a, b):
+            continue
         elif held is not None and held in (a, b):
             other = b if a == held else a
         else:
@@ -197,4 +204,4 @@ def _stop(rec: CaseRecord, result: Any, ex: Any, ctx: FaultContext, log: StopLog
         allowed |= set(seg.contact_ok) | set(seg.approach)
     rec.stop_contacts = [p for p in pairs if p[0].startswith(ROBOT_PREFIX) or p[1].startswith(ROBOT_PREFIX)
                          or (held is not None and held in p[:2])]
-    rec.unplanned_contacts = unplanned(pairs, allowed, held)
+    rec.unplanned_contacts = unplanned(pairs, allowed, held, ctx.injected_thing)

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from famhri_rt.robot import GripperCommand, JointCommand, RobotBackend, RobotState
+from famhri_rt.robot import BrakesPassThrough, GripperCommand, JointCommand, RobotBackend, RobotState
 
 
 @dataclass(frozen=True)
@@ -36,7 +36,7 @@ class ContactSeen:
 
 
 @dataclass
-class StopLog:
+class StopLog(BrakesPassThrough):
     """Pass-through backend that records commands every tick and contacts from ``watch_from`` on."""
 
     inner: RobotBackend

@@ -54,10 +54,12 @@ class RobotView:
         self._prepared: PreparedRobotView | None = None
 
     def features(self) -> PreparedRobotView:
-        """The robot frame prepared for alignment (its features, every pass), built on first use: a stream builds
-        it when the frame arrives (:func:`famhri_rt.alignment.prepare_robot_view`)."""
+        """The robot frame prepared for alignment (its features, every pass, and the windows of every category's
+        candidates), built on first use: a stream builds it when the frame arrives
+        (:func:`famhri_rt.alignment.prepare_robot_view`)."""
         if self._prepared is None:
-            self._prepared = prepare_robot_view(self.frame.rgb)
+            categories = sorted({d.category for d in self.detections}) + [STUFF]
+            self._prepared = prepare_robot_view(self.frame.rgb, candidates=[self.candidates(c) for c in categories])
         return self._prepared
 
     def of_category(self, category: str) -> list[Detection]:
@@ -65,10 +67,14 @@ class RobotView:
         ids = set(self.scene.ids)
         return [d for d in self.detections if d.id in ids and (category == STUFF or d.category == category)]
 
+    def candidates(self, category: str) -> list[Candidate]:
+        """The alignment's candidates for ``category``: :meth:`of_category` as :class:`Candidate` s."""
+        return [Candidate(d.id, d.box, d.mask) for d in self.of_category(category)]
+
 
 def align_object(human: Frame, target: Detection, category: str, view: RobotView) -> RobotChoice:
     """The robot-view object that the human-view detection ``target`` is."""
-    cands = [Candidate(d.id, d.box, d.mask) for d in view.of_category(category)]
+    cands = view.candidates(category)
     if not cands:
         return RobotChoice(weak=True, reason=f"the robot camera sees no {category}")
     result = align(human.rgb, view.features(), Target(target.box, target.mask), cands)

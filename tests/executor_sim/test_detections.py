@@ -146,7 +146,39 @@ def test_injected_fault_is_detected_and_stopped(name: str, setup, code: str, tic
                              dropout=name.startswith("perception"), setup=setup)
     assert [f.code for f in result.faults] == [code], (name, result.faults)
     assert ticks[0] <= result.faults[0].tick <= ticks[1], (name, result.faults[0])
-    _assert_stopped_at_rest(robot, result, measured="torque" not in name)  # a weak elbow cannot hold the arm up
+    _assert_stopped_at_rest(robot, result)  # a weak elbow too: the brakes hold it (test below)
+    assert robot.brakes_engaged == (code in ("FLT522", "FLT523")), (name, code)
+
+
+def test_a_weak_joint_stop_ends_on_the_brakes_and_the_next_run_lets_them_go() -> None:
+    ex, result, robot = _run(MOVE_UP, setup=_weaken(4))
+    assert [f.code for f in result.faults] == ["FLT522"], result.faults
+    assert robot.brakes_engaged
+    q = robot.read_state().q
+    for _ in range(500):  # joint 4 at 10 % cannot hold the arm up; the brakes do
+        robot.step()
+    assert float(np.max(np.abs(robot.read_state().q - q))) < 2e-3
+    faults.weaken_joint(robot.world, 3, 1.0)
+    ex.on_tick.clear()  # the setup's hook would weaken the joint again at its tick
+    plan = analyse(json.dumps([{"action": "open_gripper"}]), SimChannels(robot.world).latest()).plan
+    assert plan is not None
+    again = ex.run(plan)
+    assert again.completed and not robot.brakes_engaged
+
+
+def test_a_jammed_gripper_at_the_grasp_is_a_missed_grasp() -> None:
+    steps = [{"action": "open_gripper"}, {"action": "pick", "target": "fruit_1"}, {"action": "close_gripper"}]
+
+    def setup(ex, world, backend, perception):  # type: ignore[no-untyped-def]
+        ex.on_tick.append(lambda k: faults.jam_gripper(world) if ex.segment is not None and ex.segment.name == "grasp"
+                          else None)
+
+    ex, result, robot = _run(steps, setup=setup)
+    assert [f.code for f in result.faults] == ["FLT516"], result.faults
+    fault = result.faults[0]
+    assert "did not close onto fruit_1" in fault.detail
+    assert fault.values["gripper_width"] > fault.values["object_width"] + ex.cfg.grasp_width_margin
+    _assert_stopped_at_rest(robot, result)
 
 
 def test_sensor_noise_of_1_mrad_and_a_40_N_push_are_no_fault() -> None:

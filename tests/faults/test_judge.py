@@ -116,3 +116,23 @@ def test_unplanned_contacts_skip_adjacent_links_planned_things_and_the_injected_
              ["panda_link3", "panda_link7", 2.0], ["panda_link5", "table", 6.0]]
     out = unplanned(pairs, allowed={"obstacle_1", "plate_1", "liquid"}, held="fruit_1")
     assert out == [["panda_link3", "panda_link7", 2.0], ["panda_link5", "table", 6.0]]
+
+
+def test_unplanned_contacts_leave_the_injected_things_own_to_it() -> None:
+    pairs = [["cup_1", "plate_1", 120.0], ["cup_1", "panda_leftfinger", 30.0], ["fruit_1", "plate_1", 5.0]]
+    assert unplanned(pairs, allowed={"liquid"}, held="cup_1", injected="cup_1") == []
+    assert unplanned(pairs, allowed={"liquid"}, held="cup_1") == [["cup_1", "plate_1", 120.0]]
+
+
+def test_a_rows_variant_applies_to_the_cases_injected_that_way() -> None:
+    from famhri_rt.faults.expectations import EXPECTATIONS
+
+    push = EXPECTATIONS["push_hard"]
+    assert push.for_injection({"link": "panda_link7", "force_n": 100.0}).codes == ("FLT522",)
+    assert push.for_injection({"link": "panda_link4", "force_n": 100.0}).outcome == "complete"
+    slip = EXPECTATIONS["slip"]
+    assert slip.for_injection({"friction": 0.05}).outcome == "complete"
+    assert slip.for_injection({"friction": 0.002}).codes == ("FLT524",)
+    elbow = _stopped("push_hard", "FLT522")
+    elbow.injection = {"link": "panda_link4"}
+    assert not judge(elbow).as_expected and "expected to complete" in elbow.why[0]
