@@ -144,8 +144,10 @@ class MujocoPanda:
         self._braked = True
 
     def release_brakes(self) -> None:
-        """Free the arm joints (their own friction and the servos' gains restored; commands apply again)."""
+        """Free the arm joints: their own friction and the servos' gains restored, the servos holding the joints
+        where the brakes left them until the next command."""
         m, r = self.world.model, self.world.robot
+        self.world.data.ctrl[r.servo] = self.world.data.qpos[r.qpos]
         m.dof_frictionloss[r.dof], m.dof_solref[r.dof], m.dof_solimp[r.dof], m.opt.noslip_iterations = self._free
         m.actuator_gainprm[r.servo, 0] = self._kp
         m.actuator_biasprm[r.servo, 1] = -self._kp
