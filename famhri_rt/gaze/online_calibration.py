@@ -45,6 +45,9 @@ _FISHEYE624_NAMES = {"FisheyeRadTanThinPrism", "Fisheye624", "FISHEYE624"}
 _PINHOLE_NAMES = {"Pinhole", "PINHOLE", "pinhole"}
 #: Largest off-axis angle of a pinhole ray: just under 90 degrees (the image bounds decide).
 PINHOLE_MAX_ANGLE_RAD = 0.5 * math.pi - 1e-6
+#: Longest image side (px) a calibration may state: far beyond any camera (Aria's RGB is 2880), and small
+#: enough that the scale arithmetic of :func:`rgb_camera` stays in float range.
+MAX_IMAGE_SIDE = 100_000
 #: Image sizes by label when a record does not say (Aria Gen1 sensor sizes).
 DEFAULT_SIZES: dict[str, tuple[int, int]] = {RGB_LABEL: ARIA_RGB_FULL}
 DEFAULT_SIZE = (640, 480)
@@ -156,8 +159,9 @@ def _camera(path: str, line: int, i: int, cam: object, size: object) -> CameraCa
     if not (np.all(np.isfinite(trans)) and np.all(np.isfinite(quat)) and 1e-9 < np.linalg.norm(quat) < np.inf):
         raise GazeFormatError(path, line, f"{where}: T_Device_Camera needs a finite translation and a non-zero "
                                           "finite quaternion")
-    if width <= 0 or height <= 0:
-        raise GazeFormatError(path, line, f"{where}: image size {width}x{height} must be positive")
+    if not (0 < width <= MAX_IMAGE_SIDE and 0 < height <= MAX_IMAGE_SIDE):  # ints: compared exactly, any size
+        raise GazeFormatError(path, line, f"{where}: image size {_side(width)}x{_side(height)} must be positive and "
+                                          f"at most {MAX_IMAGE_SIDE} px a side")
     T = _pose(quat, trans)
     return CameraCalibration(label=label, model=model, params=params, width=width, height=height,
                              T_device_camera=T, max_angle_rad=max_angle,
@@ -176,6 +180,12 @@ def closest_record(records: list[CalibrationRecord], t_us: ArrayLike) -> NDArray
     hi = np.clip(np.searchsorted(times, t, side="left"), 0, len(times) - 1)
     lo = np.maximum(hi - 1, 0)
     return np.where(np.abs(t - times[lo]) <= np.abs(times[hi] - t), lo, hi)
+
+
+def _side(n: int) -> str:
+    """An image side for a message: the number, or its first digits and length when it is huge."""
+    text = str(n)
+    return text if len(text) <= 12 else f"{text[:6]}...({len(text)} digits)"
 
 
 def rgb_camera(record: CalibrationRecord, image_size: tuple[int, int] = ARIA_RGB_BINNED,

@@ -101,6 +101,15 @@ def test_calibration_with_a_zero_quaternion_or_a_huge_param(tmp_path) -> None:
         read_online_calibration(f)
 
 
+def test_calibration_with_an_image_side_of_400_digits_names_the_camera(tmp_path) -> None:
+    """Once an OverflowError in ``rgb_camera``'s scale arithmetic (issue 12's 10^5-input run)."""
+    f = tmp_path / "online_calibration.jsonl"
+    f.write_text(corpus.CALIBRATION.replace('"ImageSizes": [[1408, 1408]', '"ImageSizes": [[1408, ' + "9" * 400 + "]"))
+    with pytest.raises(GazeFormatError, match=r":2: camera 'camera-rgb': image size 1408x999999\.\.\.\(400 digits\) "
+                                              r"must be positive and at most 100000 px a side"):
+        read_online_calibration(f)
+
+
 @pytest.mark.parametrize(("raw", "message"), [
     (b"\xff{}", "line 4: not UTF-8 text"),
     (DEEP.encode(), "line 4: invalid JSON: nested deeper than 100 levels"),
