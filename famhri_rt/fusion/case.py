@@ -130,11 +130,14 @@ def parse_case(data: Any) -> FuseCase:
     rejected = data.get("rejected", [])
     if not isinstance(rejected, list) or not all(isinstance(r, str) for r in rejected):
         raise InputError("expected a list of object ids", where="rejected")
+    label = data.get("case")
+    if isinstance(label, float) and not math.isfinite(label):
+        raise InputError("expected a finite number, a string or true/false (it is echoed back as JSON)", where="case")
     return FuseCase(
         gaze=np.asarray(gaze_pts, dtype=float).reshape(-1, 2),
         candidates=candidates,
         px_per_cm=scale,
         widened=widened,
         rejected=tuple(rejected),
-        label=data.get("case"),
+        label=label,
     )

@@ -126,6 +126,16 @@ def test_command_lines_that_cannot_be_read(raw: bytes, message: str) -> None:
     assert str(exc.value).startswith(message)
 
 
+def test_fuse_case_label_nan_is_an_error_naming_case_not_an_internal_error() -> None:
+    """Once "internal error: Out of range float values are not JSON compliant" (issue 12's 10^5-input run)."""
+    from famhri_rt.commands.fuse import fuse_line
+    from famhri_rt.fusion import DEFAULT_METHOD, FusionParams
+
+    row = fuse_line('{"gaze": [], "objects": [], "case": NaN}', 2, DEFAULT_METHOD, FusionParams())
+    assert row["decision"] == "error" and row["where"] == "case" and "internal" not in row["error"]
+    assert row["error"].startswith("line 2: case: expected a finite number")
+
+
 def test_fuse_line_too_deep_is_an_error_line() -> None:
     import argparse
 
