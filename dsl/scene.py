@@ -83,6 +83,11 @@ class SceneObject(_Model):
         return self.position[2] - self.size[2] / 2.0
 
     @property
+    def horizontal_extent(self) -> float:
+        """Widest horizontal extent (m): the diameter of a cylinder, the diagonal of a box's footprint."""
+        return self.size[0] if self.shape == "cylinder" else math.hypot(self.size[0], self.size[1])
+
+    @property
     def image_box_area(self) -> float:
         """Area (px^2) of the robot-image box, ``inf`` without one."""
         if self.image_box is None:

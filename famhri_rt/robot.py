@@ -91,7 +91,7 @@ class BrakesPassThrough:
     @property
     def brakes_engaged(self) -> bool:
         """The inner backend's brakes (False without any)."""
-        return bool(getattr(self.inner, "brakes_engaged", False))
+        return isinstance(self.inner, Brakes) and self.inner.brakes_engaged
 
     def engage_brakes(self) -> None:
         """Pass through (nothing without brakes)."""

@@ -27,6 +27,7 @@ import numpy as np
 from famhri_rt.robot import GRIPPER_MAX_WIDTH, GripperCommand, JointCommand, RobotState
 from famhri_rt.safety.limits import GRIPPER_FORCE_MAX, PANDA
 
+from .panda_model import set_position_gains
 from .world import World
 
 #: Speed (m/s) at which the gripper's width reference moves.
@@ -138,8 +139,7 @@ class MujocoPanda:
         m.dof_solref[r.dof] = BRAKE_SOLREF
         m.dof_solimp[r.dof, :2] = BRAKE_SOLIMP
         m.opt.noslip_iterations = max(self._free[3], BRAKE_NOSLIP)
-        m.actuator_gainprm[r.servo, 0] = 0.0
-        m.actuator_biasprm[r.servo, 1:3] = 0.0
+        set_position_gains(m, r.servo, 0.0, 0.0)
         self.world.data.ctrl[r.ff] = 0.0
         self._braked = True
 
@@ -149,9 +149,7 @@ class MujocoPanda:
         m, r = self.world.model, self.world.robot
         self.world.data.ctrl[r.servo] = self.world.data.qpos[r.qpos]
         m.dof_frictionloss[r.dof], m.dof_solref[r.dof], m.dof_solimp[r.dof], m.opt.noslip_iterations = self._free
-        m.actuator_gainprm[r.servo, 0] = self._kp
-        m.actuator_biasprm[r.servo, 1] = -self._kp
-        m.actuator_biasprm[r.servo, 2] = -self._kv
+        set_position_gains(m, r.servo, self._kp, self._kv)
         self._braked = False
 
     @property

@@ -115,11 +115,8 @@ def weaken_joint(world: World, joint: int, scale: float) -> None:
 
 def jam_gripper(world: World, jammed: bool = True) -> None:
     """Make the finger drive produce no force (commands ignored), or restore its gains."""
-    a = world.robot.gripper
     kp, kv = (0.0, 0.0) if jammed else (panda_model.GRIPPER_KP, panda_model.GRIPPER_KV)
-    world.model.actuator_gainprm[a, 0] = kp
-    world.model.actuator_biasprm[a, 1] = -kp
-    world.model.actuator_biasprm[a, 2] = -kv
+    panda_model.set_position_gains(world.model, world.robot.gripper, kp, kv)
 
 
 def move_object(world: World, object_id: str, position: tuple[float, float, float], yaw: float = 0.0) -> None:

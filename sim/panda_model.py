@@ -90,6 +90,15 @@ def feedforward_name(i: int) -> str:
     return f"{ARM_JOINTS[i]}_ff"
 
 
+def set_position_gains(model: mujoco.MjModel, actuators: object, kp: object, kv: object) -> None:
+    """Set the gains of compiled position actuators ``actuators`` (index or array): force
+    ``kp (u - q) - kv dq``, MuJoCo's ``gainprm[0] = kp``, ``biasprm[1:3] = (-kp, -kv)``; 0 and 0 make
+    them produce no servo force."""
+    model.actuator_gainprm[actuators, 0] = kp
+    model.actuator_biasprm[actuators, 1] = np.negative(kp)
+    model.actuator_biasprm[actuators, 2] = np.negative(kv)
+
+
 def _urdf_text() -> str:
     """``panda.urdf`` with ``package://`` URIs turned into absolute paths."""
     return panda_urdf().read_text().replace("package://", str(share_dir()) + "/")

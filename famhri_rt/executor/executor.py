@@ -490,7 +490,7 @@ class Executor:
         o = self._scene.object(oid) if oid is not None else None
         if o is None:
             return
-        span = o.size[0] if o.shape == "cylinder" else math.hypot(o.size[0], o.size[1])
+        span = o.horizontal_extent
         if width > span + self.cfg.grasp_width_margin:
             raise _Stopped(Fault(FLT516_GRASP_MISSED, self.k, {"gripper_width": width, "object_width": span},
                                  f"the fingers did not close onto {oid}"))

@@ -111,11 +111,6 @@ def jammed_gripper(ctx: FaultContext) -> None:
     ctx.detail.update(jammed=True)
 
 
-def _footprint_radius(o) -> float:  # type: ignore[no-untyped-def]
-    sx, sy = o.size[0], o.size[1]
-    return 0.5 * sx if o.shape == "cylinder" else 0.5 * math.hypot(sx, sy)
-
-
 def moved_target(ctx: FaultContext) -> None:
     """Move the target 5 cm across the table (first free direction from a seeded one), upright, at rest."""
     from famhri_rt.sim.table import TABLE_X, TABLE_Y
@@ -125,14 +120,14 @@ def moved_target(ctx: FaultContext) -> None:
     target = scene.object(oid)
     assert target is not None
     pos, _ = ctx.world.object_pose(oid)
-    r = _footprint_radius(target)
+    r = 0.5 * target.horizontal_extent
     start = float(ctx.rng.uniform(0.0, 2.0 * math.pi))
     for i in range(16):
         a = start + i * math.pi / 8
         x, y = pos[0] + TARGET_SHIFT_M * math.cos(a), pos[1] + TARGET_SHIFT_M * math.sin(a)
         if not (TABLE_X[0] + r < x < TABLE_X[1] - r and TABLE_Y[0] + r < y < TABLE_Y[1] - r):
             continue
-        if all(math.hypot(x - o.position[0], y - o.position[1]) > r + _footprint_radius(o) + 0.01
+        if all(math.hypot(x - o.position[0], y - o.position[1]) > r + 0.5 * o.horizontal_extent + 0.01
                for o in scene.objects if o.id != oid):
             break
     _sim_faults().move_object(ctx.world, oid, (float(x), float(y), float(pos[2])), float(target.yaw))
