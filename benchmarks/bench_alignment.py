@@ -161,6 +161,7 @@ class Trial:
     footprint_err_px: float | None
     ms: float
     tilts: int
+    matches_run: int
     ref_chosen: str | None
     ref_plane_ok: bool | None
     ref_cold_ms: float | None
@@ -293,7 +294,7 @@ def run_world(scenario: str, seed: int, plan: list[int], rng: np.random.Generato
                               list(res.candidate_ids), list(res.votes), res.votes_choice, res.weak, res.plane_ok,
                               res.plane_reason, res.plane_inliers, res.plane_local_inliers, res.decided_by,
                               res.confidence, _footprint_error(world, referred, res.mapped_footprint), ms,
-                              len(res.tilts_tried), ref_id, ref_ok, ref_cold, ref_warm)
+                              len(res.tilts_tried), len(res.views_tried), ref_id, ref_ok, ref_cold, ref_warm)
             trials.append(trial)
         return trials
     finally:
@@ -391,7 +392,8 @@ def summarise(trials: list[Trial], angles: list[int], stats: RunStats, wall: flo
     ours = _percentiles([t.ms for t in trials])
     timing = {"median": ours["median"], "p99": ours["p99"],
               "robot_frame_median": _percentiles(stats.frame_ms)["median"],
-              "tilts_mean": float(np.mean([t.tilts for t in trials])) if trials else None}
+              "tilts_mean": float(np.mean([t.tilts for t in trials])) if trials else None,
+              "matches_mean": float(np.mean([t.matches_run for t in trials])) if trials else None}
     with_ref = [t for t in trials if t.ref_cold_ms is not None]
     reference: dict[str, object] = {}
     if with_ref:
@@ -459,8 +461,8 @@ def print_table(report: dict[str, object], trials: int, worlds: int, seed: int) 
         print(f"mapped footprint vs true contact centre (evaluation only, robot px): median {fe['median']:.1f}, "
               f"p90 {fe['p90']:.1f}, p99 {fe['p99']:.1f}")
     print(f"one alignment, robot frame prepared ahead: median {timing['median']:.1f} ms, p99 {timing['p99']:.1f} ms "
-          f"({timing['tilts_mean']:.2f} tilts per call; preparing a robot frame: median "
-          f"{timing['robot_frame_median']:.0f} ms, once per frame)")
+          f"({timing['tilts_mean']:.2f} human windows and {timing['matches_mean']:.2f} matches per call; "
+          f"preparing a robot frame: median {timing['robot_frame_median']:.0f} ms, once per frame)")
     if ref:
         print(f"reference, one-shot (robot features included): median {ref['cold_median']:.1f} ms, p99 "
               f"{ref['cold_p99']:.1f} ms: {ref['ratio_cold_median']:.1f}x / {ref['ratio_cold_p99']:.1f}x ours")

@@ -16,6 +16,7 @@ from famhri_rt.alignment.align import (
     robot_features,
     robot_windows,
 )
+from famhri_rt.alignment.affine_view import AffineView, view_features
 from famhri_rt.alignment.backend import MatcherBackend, OrbBackend, SiftBackend
 from famhri_rt.alignment.box_votes import BoxVotes, count_box_votes
 from famhri_rt.alignment.combine import Combined, combine
@@ -46,6 +47,7 @@ from famhri_rt.alignment.table_point import TablePointResult, map_table_point
 
 __all__ = [
     "DEFAULT_PASSES",
+    "AffineView",
     "AlignmentError",
     "AlignmentParams",
     "AlignmentResult",
@@ -90,5 +92,6 @@ __all__ = [
     "robot_windows",
     "rootsift",
     "to_gray",
+    "view_features",
     "window_around",
 ]

@@ -9,15 +9,17 @@ or calibration is used.
    robot image.
 2. Passes (:class:`.params.MatchPass`), cheap first: robot-view features of the
    windows (looked up in the :class:`.robot_view.PreparedRobotView` built when
-   the frame arrived, or computed here for a plain robot image), then
-   human-view features at each simulated tilt (:mod:`.features`) matched to
-   them (:mod:`.backend`: ratio test, mutual check; the robot set's kd-trees
-   built once per pass).
-3. Table plane (:mod:`.plane`): a homography per tilt from the off-object
-   matches; the best by (trusted, local inliers, inliers) is kept. A pass ends
-   early once a trusted plane has ``early_exit_local_inliers`` local inliers;
-   the next pass runs only while no plane is trusted.
-4. Box votes (:mod:`.box_votes`): the paper's count, on the matches of every tilt run.
+   the frame arrived, or computed here for a plain robot image), one set per
+   simulated view of the robot frame (:mod:`.affine_view`), then human-view
+   features at each simulated tilt (:mod:`.features`) matched to each view's
+   set in turn (:mod:`.backend`: ratio test, mutual check; each robot set's
+   kd-trees built once); a later pass tries first the views whose sets found
+   the most local inliers in the earlier ones.
+3. Table plane (:mod:`.plane`): a homography per (tilt, view) from the
+   off-object matches; the best by (trusted, local inliers, inliers) is
+   kept. A pass ends early once a trusted plane has ``early_exit_local_inliers``
+   local inliers; the next pass runs only while no plane is trusted.
+4. Box votes (:mod:`.box_votes`): the paper's count, on the matches of every (tilt, view) run.
 5. Decision (:mod:`.combine`): plane and votes combined into a posterior.
 
 :func:`align` never raises on empty inputs (no candidate, empty image, no
@@ -30,6 +32,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from famhri_rt.alignment.affine_view import AffineView, view_features
 from famhri_rt.alignment.backend import MatcherBackend
 from famhri_rt.alignment.box_votes import count_box_votes
 from famhri_rt.alignment.combine import combine
@@ -45,8 +48,9 @@ from famhri_rt.alignment.robot_view import PreparedRobotView, default_backend, r
 
 __all__ = ["RobotFeatures", "align", "robot_features", "robot_windows"]
 
-#: Robot-frame features, one set per pass of ``params.passes`` (see :func:`robot_features`).
-RobotFeatures = tuple[Features, ...]
+#: Robot-frame features: per pass of ``params.passes``, one set per view of its ``robot_views``
+#: (see :func:`robot_features`).
+RobotFeatures = tuple[tuple[Features, ...], ...]
 
 
 def _in_windows(points: np.ndarray, rects: Sequence[Rect]) -> np.ndarray:
@@ -57,8 +61,8 @@ def _in_windows(points: np.ndarray, rects: Sequence[Rect]) -> np.ndarray:
 
 
 def robot_features(robot_image: np.ndarray, backend: MatcherBackend | None = None,
-                   params: AlignmentParams | None = None, rect: Rect | None = None) -> RobotFeatures:
-    """Robot-view features of ``rect`` (default the whole image), one set per pass of ``params``.
+                   params: AlignmentParams | None = None) -> RobotFeatures:
+    """Robot-view features of the whole image, per pass of ``params`` and view of its ``robot_views``.
 
     Compute them once per robot frame (when it arrives) and pass them to
     :func:`align` for every target seen in that frame, with the same backend
@@ -69,8 +73,17 @@ def robot_features(robot_image: np.ndarray, backend: MatcherBackend | None = Non
     params = params or AlignmentParams()
     be = default_backend(backend)
     gray = to_gray(robot_image)
-    r = rect or Rect.full(gray.shape)
-    return tuple(be.features(gray, r, p.robot_scale, 1.0, p.dense) for p in params.passes)
+    return tuple(tuple(view_features(be, gray, v, p.robot_scale, p.dense) for v in p.robot_views)
+                 for p in params.passes)
+
+
+def _view_order(mp: MatchPass, scores: dict[AffineView, tuple[int, int, int]]) -> list[int]:
+    """The indices of ``mp.robot_views`` in the order to match them: by the best ``(local inliers, inliers,
+    matches)`` each view's set gave in an earlier pass of this call, highest first; views not matched yet,
+    and ties, keep the pass's order (the sort is stable). A view that found the most of the table near the
+    object at the coarse scale is the likeliest to settle the finer one."""
+    return sorted(range(len(mp.robot_views)), key=lambda j: scores.get(mp.robot_views[j], (-1, -1, -1)),
+                  reverse=True)
 
 
 def _fixed(ids: tuple[str, ...], object_id: str | None, decided_by: Evidence, confidence: float, weak: bool,
@@ -121,12 +134,15 @@ def align(human_image: np.ndarray, robot_image: np.ndarray | PreparedRobotView, 
     hgray = to_gray(human)
     rgray = view.gray if view is not None else to_gray(robot)
 
-    def robot_side(k: int, mp: MatchPass, rects: list[Rect]) -> Features:
+    def robot_side(k: int, j: int, mp: MatchPass, rects: list[Rect]) -> Features:
         if view is not None:
-            return view.features_in(k, rects)
-        if robot_feats is not None and k < len(robot_feats):
-            return robot_feats[k].subset(_in_windows(robot_feats[k].points, rects))
-        return Features.concat([be.features(rgray, r, mp.robot_scale, 1.0, mp.dense) for r in rects])
+            return view.features_in(k, rects, j)
+        if robot_feats is not None and k < len(robot_feats) and j < len(robot_feats[k]):
+            return robot_feats[k][j].subset(_in_windows(robot_feats[k][j].points, rects))
+        if mp.robot_views[j].identity:
+            return Features.concat([be.features(rgray, r, mp.robot_scale, 1.0, mp.dense) for r in rects])
+        whole = view_features(be, rgray, mp.robot_views[j], mp.robot_scale, mp.dense)
+        return whole.subset(_in_windows(whole.points, rects))
 
     tf = footprint(target.box)
     cfs = [footprint(c.box) for c in candidates]
@@ -134,21 +150,37 @@ def align(human_image: np.ndarray, robot_image: np.ndarray | PreparedRobotView, 
     robot_size = (int(rgray.shape[1]), int(rgray.shape[0]))
     pooled: list[Matches] = []
     tried: list[float] = []
+    views: list[tuple[int, int]] = []
     best: PlaneFit | None = None
+    human_sets: dict[tuple[Rect, float, float, bool], Features] = {}
+    scores: dict[AffineView, tuple[int, int, int]] = {}
     for k, mp in enumerate(params.passes):
         if best is not None and best.ok:
             break
-        rf = robot_side(k, mp, robot_windows(rgray.shape, candidates, mp))
+        rects = robot_windows(rgray.shape, candidates, mp)
         hrect = window_around(target.box, params.human_grow, mp.human_min_half, hgray.shape)
         hscale = mp.human_scale_for(max(hrect.width, hrect.height))
+        settled = False
         for tilt in mp.tilts:
-            m = be.match(be.features(hgray, hrect, hscale, tilt, mp.dense), rf)
-            pooled.append(m)
+            key = (hrect, hscale, float(tilt), mp.dense)
+            hf = human_sets.get(key)
+            if hf is None:  # passes that resample the window alike share its features
+                hf = human_sets[key] = be.features(hgray, hrect, hscale, tilt, mp.dense)
             tried.append(float(tilt))
-            fit = fit_table_plane(m, target.box, boxes, tf.centre, robot_size, params)
-            if best is None or (fit.ok, fit.local_inliers, fit.inliers) > (best.ok, best.local_inliers, best.inliers):
-                best = fit
-            if best.ok and best.local_inliers >= params.early_exit_local_inliers:
+            for j in _view_order(mp, scores):
+                m = be.match(hf, robot_side(k, j, mp, rects))
+                pooled.append(m)
+                views.append((k, j))
+                fit = fit_table_plane(m, target.box, boxes, tf.centre, robot_size, params)
+                v = mp.robot_views[j]
+                scores[v] = max(scores.get(v, (-1, -1, -1)), (fit.local_inliers, fit.inliers, len(m)))
+                if best is None or (fit.ok, fit.local_inliers, fit.inliers) > (best.ok, best.local_inliers,
+                                                                              best.inliers):
+                    best = fit
+                if best.ok and best.local_inliers >= params.early_exit_local_inliers:
+                    settled = True
+                    break
+            if settled:
                 break
     assert best is not None
     matches = Matches.concat(pooled)
@@ -164,5 +196,5 @@ def align(human_image: np.ndarray, robot_image: np.ndarray | PreparedRobotView, 
         plane_inliers=best.inliers, plane_local_inliers=best.local_inliers,
         plane_distances=evidence.distances if evidence is not None else None, plane_choice=plane_choice,
         mapped_footprint=evidence.mapped if evidence is not None else None, matches=len(matches),
-        tilts_tried=tuple(tried),
+        tilts_tried=tuple(tried), views_tried=tuple(views),
     )

@@ -27,9 +27,10 @@ from famhri_rt.alignment.matching import KnnIndex, Matches, descriptor_norm, mat
 
 __all__ = ["MAX_INDEXES", "MatcherBackend", "OrbBackend", "SiftBackend"]
 
-#: Robot sets whose kd-trees a :class:`SiftBackend` keeps: both passes' windows of every category of one frame
-#: (four categories and "stuff": ten sets), each a few MB (up to 8,600 descriptors of 512 bytes, copied by FLANN).
-MAX_INDEXES: int = 12
+#: Robot sets whose kd-trees a :class:`SiftBackend` keeps: the windows of every pass and simulated view of
+#: every category of one frame (two passes of four views, four categories and "stuff": 40 sets), each up to
+#: a few MB (up to 8,600 descriptors of 512 bytes, copied by FLANN).
+MAX_INDEXES: int = 64
 
 
 @runtime_checkable

@@ -14,6 +14,11 @@ table plane. Per pass:
 * ``tilts``: horizontal compressions of the human window (:mod:`.features`);
   a pass stops at the first tilt whose plane is trusted with at least
   ``early_exit_local_inliers`` local inliers;
+* ``robot_views``: the simulated views of the robot frame
+  (:class:`~.affine_view.AffineView`, ASIFT's tilts made on the robot side
+  when the frame arrives); each human tilt is matched against each view's
+  set in turn, with the same early exit: in this order in the first pass, in
+  a later one the views that found the most local inliers before first;
 * ``dense``: ask the backend for more keypoints (SIFT: a lower contrast threshold);
 * ``human_max_side``: the longest side (px) a human window is resampled to
   (``0`` keeps ``human_scale``): a big object's window (a plate seen from
@@ -42,7 +47,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["DEFAULT_PASSES", "AlignmentParams", "MatchPass"]
+from famhri_rt.alignment.affine_view import IDENTITY, AffineView
+
+__all__ = ["DEFAULT_PASSES", "ROBOT_VIEWS", "AlignmentParams", "MatchPass"]
 
 
 @dataclass(frozen=True)
@@ -57,10 +64,13 @@ class MatchPass:
     robot_grow: float = 4.0
     robot_min_half: float = 200.0
     human_max_side: float = 0.0
+    robot_views: tuple[AffineView, ...] = (IDENTITY,)
 
     def __post_init__(self) -> None:
         if not self.tilts or any(not 0.0 < t <= 4.0 for t in self.tilts):
             raise ValueError("tilts must be a non-empty tuple of factors in (0, 4]")
+        if not self.robot_views or len(set(self.robot_views)) != len(self.robot_views):
+            raise ValueError("robot_views must be a non-empty tuple of distinct AffineView")
         if not (0.0 < self.robot_scale <= 4.0 and 0.0 < self.human_scale <= 4.0):
             raise ValueError("scales must be in (0, 4]")
         if self.human_max_side < 0.0:
@@ -74,19 +84,26 @@ class MatchPass:
         return min(self.human_scale, self.human_max_side / rect_side)
 
 
-#: Cheap first pass, then a denser one when no plane was trusted. The first
-#: pass's human window is matched at scale 0.5 (SIFT's doubling brings it back
-#: to the glasses' own resolution: a quarter of the pixels of scale 1.0, a
-#: third of the keypoints); the second pass's window is resampled to at most
-#: 600 px and tries the half-width tilt first: a view that the first pass could
-#: not match is mostly a steep one, and the tilt costs half the untilted
-#: window (``bench_alignment.py --trials 40``, seeds 0-2: the same answers at
-#: every angle, half as many calls over 150 ms). Both kept every angle's rate
-#: of ``bench_alignment.py`` (issue 13).
+#: ASIFT's first views of the robot frame (:mod:`.affine_view`): the frame itself, then a compression to
+#: 0.5 across 0, 144 and 36 deg: the order in which they settled most trials of
+#: ``bench_alignment.py --trials 40`` (seed 0) when all 14 views down to a tilt of 0.3 were tried.
+ROBOT_VIEWS: tuple[AffineView, ...] = (IDENTITY, AffineView(0.5, 0.0), AffineView(0.5, 144.0), AffineView(0.5, 36.0))
+
+#: Two passes, each matching one untilted human window against the four simulated views of the robot frame
+#: (:data:`ROBOT_VIEWS`, made when the frame arrives): the tilts are simulated on the robot side, so a call
+#: runs SIFT once per pass on the human window instead of once per tilt. The first pass matches the human
+#: window at scale 0.5 (SIFT's doubling brings it back to the glasses' own resolution) against the robot
+#: frame at 0.5; the second, run only while no plane is trusted, matches it at scale 1.0 against the frame
+#: at 0.7 in windows twice as wide, the views that found the most local inliers in the first pass first.
+#: Both resample the human window to at most 400 px. On
+#: ``bench_alignment.py --trials 40``, seeds 0-2 (480 trials), every trial trusts a plane and every answer is
+#: right (issue 13; the passes before it, human-side tilts 1.0, 0.5, 0.3 and a dense second pass, left
+#: 3 trials without a plane and 1 wrong).
 DEFAULT_PASSES: tuple[MatchPass, ...] = (
-    MatchPass(robot_scale=0.5, human_scale=0.5, human_min_half=160.0, tilts=(1.0, 0.5, 0.3)),
-    MatchPass(robot_scale=0.7, human_scale=1.0, human_min_half=250.0, tilts=(0.5, 1.0, 0.3), dense=True,
-              robot_grow=8.0, robot_min_half=300.0, human_max_side=600.0),
+    MatchPass(robot_scale=0.5, human_scale=0.5, human_min_half=160.0, tilts=(1.0,), human_max_side=400.0,
+              robot_views=ROBOT_VIEWS),
+    MatchPass(robot_scale=0.7, human_scale=1.0, human_min_half=160.0, tilts=(1.0,), human_max_side=400.0,
+              robot_views=ROBOT_VIEWS, robot_grow=8.0, robot_min_half=300.0),
 )
 
 

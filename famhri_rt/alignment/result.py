@@ -36,6 +36,8 @@ class AlignmentResult:
         mapped_footprint: the referred footprint centre in the robot image (px).
         matches: matches found (all tilts pooled).
         tilts_tried: the human-view tilts that were run.
+        views_tried: the robot sets matched, as ``(pass, view)`` indices into ``params.passes`` and
+            its ``robot_views``, in order (one per match run).
     """
 
     object_id: str | None
@@ -56,6 +58,7 @@ class AlignmentResult:
     mapped_footprint: tuple[float, float] | None
     matches: int
     tilts_tried: tuple[float, ...]
+    views_tried: tuple[tuple[int, int], ...] = ()
 
     def to_dict(self) -> dict[str, object]:
         """JSON-ready dictionary of every field."""

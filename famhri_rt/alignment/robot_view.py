@@ -8,20 +8,23 @@ motion:
 
 * the gray image and its size ``(W, H)`` (px), the range the table plane's
   mapped points are checked against;
-* per match pass ``k`` (:class:`~famhri_rt.alignment.params.MatchPass`), the
-  features of the whole image at the pass's ``robot_scale`` and ``dense``
-  setting (keypoints in full-image px), with their positions sorted by
-  column ``u`` so that the keypoints of a window are found by two binary
-  searches instead of a test of every keypoint;
+* per match pass ``k`` (:class:`~famhri_rt.alignment.params.MatchPass`) and
+  simulated view ``j`` of its ``robot_views``
+  (:class:`~famhri_rt.alignment.affine_view.AffineView`), the features of the
+  whole image seen through that view at the pass's ``robot_scale`` and
+  ``dense`` setting (keypoints in full-image px), with their positions sorted
+  by column ``u`` so that the keypoints of a window are found by two binary
+  searches instead of a test of every keypoint (passes that share a scale,
+  ``dense`` setting and view share the set, and its window subsets);
 * the window subsets already asked for (one per pass and set of windows),
   kept for the next target of the same category in the same frame;
 * with the robot-view detections of each category (``candidates``), those
   subsets and their search structures (the backend's kd-trees) made ahead,
   so that an alignment against the frame starts matching at once.
 
-A pass's features are computed on first use unless the view is built with
-``eager=True`` (what a running system does when the frame arrives: the
-second, denser pass is then ready too). A view belongs to one backend and one
+A set's features are computed on first use unless the view is built with
+``eager=True`` (what a running system does when the frame arrives: every
+view of every pass is then ready). A view belongs to one backend and one
 :class:`~famhri_rt.alignment.params.AlignmentParams`; aligning with others
 raises :class:`~famhri_rt.alignment.errors.InputError`.
 """
@@ -33,6 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from famhri_rt.alignment.affine_view import AffineView, view_features
 from famhri_rt.alignment.backend import MatcherBackend, SiftBackend
 from famhri_rt.alignment.errors import InputError
 from famhri_rt.alignment.features import Features, to_gray
@@ -61,8 +65,8 @@ def robot_windows(shape: tuple[int, ...], candidates: Sequence[Candidate], mp: M
 
 
 @dataclass
-class _PassFeatures:
-    """One pass's whole-image features, sorted by ``u`` (px), and the window subsets asked for so far."""
+class _ViewFeatures:
+    """One (pass, view)'s whole-image features, sorted by ``u`` (px), and the window subsets asked for so far."""
 
     feats: Features
     u_sorted: np.ndarray
@@ -82,7 +86,7 @@ class PreparedRobotView:
     gray: np.ndarray
     params: AlignmentParams
     backend: MatcherBackend
-    _passes: dict[int, _PassFeatures] = field(default_factory=dict, repr=False)
+    _sets: dict[tuple[float, bool, AffineView], _ViewFeatures] = field(default_factory=dict, repr=False)
 
     @property
     def size(self) -> tuple[int, int]:
@@ -102,52 +106,58 @@ class PreparedRobotView:
             raise InputError(f"the robot view was prepared with the {self.backend.name!r} backend, "
                              f"not this call's {backend.name!r}")
 
-    def pass_features(self, k: int) -> Features:
-        """Whole-image features of pass ``k`` (computed on first use)."""
-        return self._pass(k).feats
+    def pass_features(self, k: int, j: int = 0) -> Features:
+        """Whole-image features of pass ``k`` seen through its view ``j`` (computed on first use)."""
+        return self._set(k, j).feats
 
-    def features_in(self, k: int, rects: Sequence[Rect]) -> Features:
-        """The keypoints of pass ``k`` inside the windows ``rects`` (a point at ``[x0, x1] x [y0, y1]``)."""
-        pf = self._pass(k)
+    def features_in(self, k: int, rects: Sequence[Rect], j: int = 0) -> Features:
+        """The keypoints of pass ``k``, view ``j``, inside the windows ``rects`` (a point at ``[x0, x1] x [y0, y1]``)."""
+        vf = self._set(k, j)
         key = tuple(rects)
-        hit = pf.windows.get(key)
+        hit = vf.windows.get(key)
         if hit is not None:
             return hit
-        pts = pf.feats.points
+        pts = vf.feats.points
         parts = []
         for r in rects:
-            lo = int(np.searchsorted(pf.u_sorted, r.x0, side="left"))
-            hi = int(np.searchsorted(pf.u_sorted, r.x1, side="right"))
+            lo = int(np.searchsorted(vf.u_sorted, r.x0, side="left"))
+            hi = int(np.searchsorted(vf.u_sorted, r.x1, side="right"))
             v = pts[lo:hi, 1]
             parts.append(np.arange(lo, hi)[(v >= r.y0) & (v <= r.y1)])
         keep = np.unique(np.concatenate(parts)) if parts else np.zeros(0, np.int64)
-        out = pf.feats.subset(keep)
-        pf.windows[key] = out
+        out = vf.feats.subset(keep)
+        vf.windows[key] = out
         return out
 
     def warm(self, candidates: Sequence[Candidate]) -> None:
-        """Make ahead, for one category's robot-view detections ``candidates``, every pass's window subset
-        and its search structure (the backend's ``prepare``, when it has one: :class:`SiftBackend`'s kd-trees)."""
+        """Make ahead, for one category's robot-view detections ``candidates``, every (pass, view)'s window
+        subset and its search structure (the backend's ``prepare``, when it has one: :class:`SiftBackend`'s
+        kd-trees)."""
         if len(candidates) < 2 or not self.gray.size:
             return  # one candidate or none: align decides without matching
         prepare = getattr(self.backend, "prepare", None)
         for k, mp in enumerate(self.params.passes):
-            feats = self.features_in(k, robot_windows(self.gray.shape, candidates, mp))
-            if prepare is not None and len(feats):
-                prepare(feats)
+            rects = robot_windows(self.gray.shape, candidates, mp)
+            for j in range(len(mp.robot_views)):
+                feats = self.features_in(k, rects, j)
+                if prepare is not None and len(feats):
+                    prepare(feats)
 
-    def _pass(self, k: int) -> _PassFeatures:
+    def _set(self, k: int, j: int) -> _ViewFeatures:
         if not 0 <= k < len(self.params.passes):
             raise InputError(f"pass {k} does not exist (the params have {len(self.params.passes)})")
-        pf = self._passes.get(k)
-        if pf is None:
-            mp = self.params.passes[k]
-            feats = self.backend.features(self.gray, Rect.full(self.gray.shape), mp.robot_scale, 1.0, mp.dense)
+        mp = self.params.passes[k]
+        if not 0 <= j < len(mp.robot_views):
+            raise InputError(f"view {j} of pass {k} does not exist (the pass has {len(mp.robot_views)})")
+        key = (mp.robot_scale, mp.dense, mp.robot_views[j])
+        vf = self._sets.get(key)
+        if vf is None:
+            feats = view_features(self.backend, self.gray, mp.robot_views[j], mp.robot_scale, mp.dense)
             order = np.argsort(feats.points[:, 0], kind="stable")
             feats = feats.subset(order)
-            pf = _PassFeatures(feats, np.ascontiguousarray(feats.points[:, 0]))
-            self._passes[k] = pf
-        return pf
+            vf = _ViewFeatures(feats, np.ascontiguousarray(feats.points[:, 0]))
+            self._sets[key] = vf
+        return vf
 
 
 def prepare_robot_view(robot_image: np.ndarray, params: AlignmentParams | None = None,
@@ -155,8 +165,8 @@ def prepare_robot_view(robot_image: np.ndarray, params: AlignmentParams | None =
                        candidates: Iterable[Sequence[Candidate]] = ()) -> PreparedRobotView:
     """Prepare the robot frame ``robot_image`` (RGB or gray) for :func:`~famhri_rt.alignment.align`.
 
-    Call it when the frame arrives; ``eager`` computes every pass's features
-    now (else on first use). ``candidates``: the frame's detections, one
+    Call it when the frame arrives; ``eager`` computes the features of every
+    view of every pass now (else on first use). ``candidates``: the frame's detections, one
     sequence per category, whose windows are made ready too
     (:meth:`PreparedRobotView.warm`). Raises :class:`InputError` on an image
     that is not ``(H, W)`` or ``(H, W, 3|4)``.
@@ -166,8 +176,9 @@ def prepare_robot_view(robot_image: np.ndarray, params: AlignmentParams | None =
     gray = to_gray(img) if img.size else np.zeros((0, 0), np.uint8)
     view = PreparedRobotView(gray, params, default_backend(backend))
     if eager and gray.size:
-        for k in range(len(params.passes)):
-            view.pass_features(k)
+        for k, mp in enumerate(params.passes):
+            for j in range(len(mp.robot_views)):
+                view.pass_features(k, j)
     for group in candidates:
         view.warm(group)
     return view

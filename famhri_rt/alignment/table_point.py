@@ -12,7 +12,7 @@ related by a homography ``x_r ~ H x_h`` (3x3, human px -> robot px; see
 1. Human window: a square of half side ``MatchPass.human_min_half`` (px)
    centred on ``uv``; robot: the whole image (or ``robot_rect``), or the
    precomputed :func:`~famhri_rt.alignment.align.robot_features` of the frame.
-2. Features and matches per pass and tilt, as in :func:`~.align.align`
+2. Features and matches per pass, tilt and robot view, as in :func:`~.align.align`
    (SIFT + RootSIFT, ratio test, mutual check; tilts compress the human
    window horizontally). Keypoints inside ``human_exclude`` / ``robot_exclude``
    boxes (e.g. the detections: above the plane) grown by
@@ -47,6 +47,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
+from famhri_rt.alignment.affine_view import view_features
 from famhri_rt.alignment.backend import MatcherBackend
 from famhri_rt.alignment.features import Features, to_gray
 from famhri_rt.alignment.geometry import Box, Rect, apply_homography, box_contains, window_around
@@ -132,7 +133,7 @@ def _fit(m: Matches, uv: tuple[float, float], robot_size: tuple[int, int], param
 
 def map_table_point(human_image: np.ndarray, robot_image: np.ndarray | PreparedRobotView, uv: tuple[float, float],
                     params: AlignmentParams | None = None, backend: MatcherBackend | None = None,
-                    robot_feats: tuple[Features, ...] | None = None, robot_rect: Rect | None = None,
+                    robot_feats: tuple[tuple[Features, ...], ...] | None = None, robot_rect: Rect | None = None,
                     human_exclude: Sequence[Box] = (), robot_exclude: Sequence[Box] = ()) -> TablePointResult:
     """Map the human-view table point ``uv`` (px) into the robot image (see the module docstring).
 
@@ -169,26 +170,36 @@ def map_table_point(human_image: np.ndarray, robot_image: np.ndarray | PreparedR
     for k, mp in enumerate(params.passes):
         if best is not None and not best.weak:
             break
-        rf: Features | None = None  # computed once a human window has keypoints
+        sets: dict[int, Features] = {}  # robot sets, computed once a human window has keypoints
         hrect = window_around((u, v, u, v), 0.0, mp.human_min_half, hgray.shape)
         hscale = mp.human_scale_for(max(hrect.width, hrect.height))
+        settled = False
         for tilt in mp.tilts:
             hf = be.features(hgray, hrect, hscale, tilt, mp.dense)
             hf = hf.subset(_outside(hf.points, human_exclude, params.exclude_margin))
-            if rf is None and len(hf):
-                if view is not None:
-                    rf = view.pass_features(k)
-                elif robot_feats is not None and k < len(robot_feats):
-                    rf = robot_feats[k]
-                else:
-                    rf = be.features(rgray, (robot_rect or Rect.full(rgray.shape)).clip(rgray.shape), mp.robot_scale,
-                                     1.0, mp.dense)
-                rf = rf.subset(_outside(rf.points, robot_exclude, params.exclude_margin))
-            m = be.match(hf, rf) if rf is not None and len(hf) else Matches.empty()
-            fit = _fit(m, (u, v), robot_size, params, float(tilt))
-            if best is None or (not fit.weak, fit.local_inliers, fit.inliers) > (
-                    not best.weak, best.local_inliers, best.inliers):
-                best = fit
-            if not best.weak and best.local_inliers >= params.early_exit_local_inliers:
+            for j, rv in enumerate(mp.robot_views):
+                if j not in sets and len(hf):
+                    if view is not None:
+                        rf = view.pass_features(k, j)
+                    elif robot_feats is not None and k < len(robot_feats) and j < len(robot_feats[k]):
+                        rf = robot_feats[k][j]
+                    elif rv.identity:
+                        rf = be.features(rgray, (robot_rect or Rect.full(rgray.shape)).clip(rgray.shape),
+                                         mp.robot_scale, 1.0, mp.dense)
+                    else:
+                        rf = view_features(be, rgray, rv, mp.robot_scale, mp.dense)
+                        if robot_rect is not None:
+                            r = robot_rect.clip(rgray.shape)
+                            rf = rf.subset(box_contains((r.x0, r.y0, r.x1, r.y1), rf.points))
+                    sets[j] = rf.subset(_outside(rf.points, robot_exclude, params.exclude_margin))
+                m = be.match(hf, sets[j]) if j in sets and len(hf) else Matches.empty()
+                fit = _fit(m, (u, v), robot_size, params, float(tilt))
+                if best is None or (not fit.weak, fit.local_inliers, fit.inliers) > (
+                        not best.weak, best.local_inliers, best.inliers):
+                    best = fit
+                if not best.weak and best.local_inliers >= params.early_exit_local_inliers:
+                    settled = True
+                    break
+            if settled:
                 break
     return best if best is not None else _weak("no match pass ran")

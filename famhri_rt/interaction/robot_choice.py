@@ -53,13 +53,19 @@ class RobotView:
         self.frame, self.detections, self.scene = frame, detections, scene
         self._prepared: PreparedRobotView | None = None
 
+    def prepare(self) -> PreparedRobotView:
+        """Prepare the robot frame for alignment now, in full: every simulated view of every pass and the windows
+        and kd-trees of every category's candidates (:func:`famhri_rt.alignment.prepare_robot_view`). A stream
+        calls it when the frame arrives, off the path from the last word."""
+        categories = sorted({d.category for d in self.detections}) + [STUFF]
+        self._prepared = prepare_robot_view(self.frame.rgb, candidates=[self.candidates(c) for c in categories])
+        return self._prepared
+
     def features(self) -> PreparedRobotView:
-        """The robot frame prepared for alignment (its features, every pass, and the windows of every category's
-        candidates), built on first use: a stream builds it when the frame arrives
-        (:func:`famhri_rt.alignment.prepare_robot_view`)."""
+        """The prepared robot frame: :meth:`prepare`'s, or, when nothing prepared it ahead, one whose sets are
+        computed as the alignments ask for them (most settle on the first view of the first pass)."""
         if self._prepared is None:
-            categories = sorted({d.category for d in self.detections}) + [STUFF]
-            self._prepared = prepare_robot_view(self.frame.rgb, candidates=[self.candidates(c) for c in categories])
+            self._prepared = prepare_robot_view(self.frame.rgb, eager=False)
         return self._prepared
 
     def of_category(self, category: str) -> list[Detection]:

@@ -79,7 +79,7 @@ class InteractionStream:
         it = self.interaction
         dets = self._timed("robot_view", it.detector.detect, frame, None, "robot")
         view = RobotView(frame, dets, it.cell.scene())
-        self._timed("robot_features", view.features)
+        self._timed("robot_features", view.prepare)
         self.view = view
         return view
 

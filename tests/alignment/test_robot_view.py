@@ -57,11 +57,12 @@ def test_the_window_lookup_keeps_exactly_the_keypoints_inside(sim_pair_90, view:
 
 def test_a_lazy_view_computes_a_pass_only_when_asked(sim_pair_90) -> None:  # type: ignore[no-untyped-def]
     lazy = prepare_robot_view(sim_pair_90.robot_rgb, eager=False)
-    assert not lazy._passes
+    assert not lazy._sets
     det = sim_pair_90.human["cup_2"]
     res = align(sim_pair_90.human_rgb, lazy, Target(det.box, det.mask), _cands(sim_pair_90, "cup"))
     assert res.object_id == "cup_2" and res.plane_ok
-    assert set(lazy._passes) == {0}  # the first pass trusted a plane: the dense one never ran
+    pass_1 = lazy.params.passes[0]
+    assert {(scale, dense) for scale, dense, _ in lazy._sets} == {(pass_1.robot_scale, pass_1.dense)}  # the dense one never ran
 
 
 def test_a_view_refuses_other_params_or_backend(sim_pair_90, view: PreparedRobotView) -> None:  # type: ignore[no-untyped-def]
