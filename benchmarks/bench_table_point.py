@@ -36,6 +36,13 @@ otherwise): median 1.04 -> 0.22 robot px, p99 2.73 -> 1.87 px; on the table
 1.28 -> 0.20 / 0.18 / 0.31 / 0.29 px. The costs of those runs (load average
 13-16, so 5-10x the unloaded figures) say nothing; the alignment's speed is
 measured in ``bench_alignment.py``.
+
+With the robot frame's simulated views (issue 13, session 8; the same 100
+trials, the code before and after run one after the other, load average
+about 2): trusted 0.92 / 0.88 / 0.96 / 0.52 -> 1.00 / 0.92 / 0.88 / 0.84
+(0.82 -> 0.91 in all), trusted answers off by more than 10 px 1 -> 0, error
+of the trusted answers median 0.23 -> 0.28 px and p99 4.29 -> 2.28 px, one
+warm call median 126 -> 78 ms.
 """
 
 from __future__ import annotations

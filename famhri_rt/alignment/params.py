@@ -94,8 +94,9 @@ ROBOT_VIEWS: tuple[AffineView, ...] = (IDENTITY, AffineView(0.5, 0.0), AffineVie
 #: runs SIFT once per pass on the human window instead of once per tilt. The first pass matches the human
 #: window at scale 0.5 (SIFT's doubling brings it back to the glasses' own resolution) against the robot
 #: frame at 0.5; the second, run only while no plane is trusted, matches it at scale 1.0 against the frame
-#: at 0.7 in windows twice as wide, the views that found the most local inliers in the first pass first.
-#: Both resample the human window to at most 400 px. On
+#: at 0.7 in windows twice as wide, the views that found the most local inliers in the first pass first,
+#: and a fifth, compressed to 0.3 across 0 deg, last (a table point that the four leave extrapolated,
+#: ``bench_latency.py``'s ``put_this_there`` seed 7). Both resample the human window to at most 400 px. On
 #: ``bench_alignment.py --trials 40``, seeds 0-2 (480 trials), every trial trusts a plane and every answer is
 #: right (issue 13; the passes before it, human-side tilts 1.0, 0.5, 0.3 and a dense second pass, left
 #: 3 trials without a plane and 1 wrong).
@@ -103,7 +104,7 @@ DEFAULT_PASSES: tuple[MatchPass, ...] = (
     MatchPass(robot_scale=0.5, human_scale=0.5, human_min_half=160.0, tilts=(1.0,), human_max_side=400.0,
               robot_views=ROBOT_VIEWS),
     MatchPass(robot_scale=0.7, human_scale=1.0, human_min_half=160.0, tilts=(1.0,), human_max_side=400.0,
-              robot_views=ROBOT_VIEWS, robot_grow=8.0, robot_min_half=300.0),
+              robot_views=ROBOT_VIEWS + (AffineView(0.3, 0.0),), robot_grow=8.0, robot_min_half=300.0),
 )
 
 
