@@ -34,7 +34,7 @@ import numpy as np
 
 from famhri_rt.alignment.backend import MatcherBackend
 from famhri_rt.alignment.features import Features
-from famhri_rt.alignment.geometry import Rect
+from famhri_rt.alignment.geometry import Rect, box_contains
 
 __all__ = ["BORDER_MARGIN_PX", "IDENTITY", "AffineView", "view_features"]
 
@@ -103,6 +103,5 @@ def view_features(backend: MatcherBackend, gray: np.ndarray, view: AffineView, s
     inv = cv2.invertAffineTransform(m)
     centres = f.points.astype(np.float64) - 0.5
     back = centres @ inv[:, :2].T + inv[:, 2] + 0.5
-    keep = ((back[:, 0] >= BORDER_MARGIN_PX) & (back[:, 0] <= w - BORDER_MARGIN_PX)
-            & (back[:, 1] >= BORDER_MARGIN_PX) & (back[:, 1] <= h - BORDER_MARGIN_PX))
+    keep = box_contains((0.0, 0.0, float(w), float(h)), back, -BORDER_MARGIN_PX)
     return Features(back[keep].astype(np.float32), f.descriptors[keep], (w, h), f.norm, 1.0)
