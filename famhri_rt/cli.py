@@ -28,6 +28,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "famhri_rt.commands.scene",
     "famhri_rt.commands.serve",
     "famhri_rt.commands.client",
+    "famhri_rt.commands.franka_sim",
 )
 
 

@@ -36,6 +36,9 @@ class RobotState:
     dq: np.ndarray
     gripper_width: float
     tau: np.ndarray = field(default_factory=lambda: np.zeros(7))
+    #: The position the robot was last commanded (rad; libfranka's ``q_d``), where the robot reports it: a run
+    #: starts its command stream there, so the first command continues the last one without a jump.
+    q_commanded: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,53 @@ class BrakesPassThrough:
         """Pass through (nothing without brakes)."""
         if isinstance(self.inner, Brakes):
             self.inner.release_brakes()
+
+
+class RobotAborted(RuntimeError):
+    """The robot refused or aborted the motion (a Franka reflex, a lost connection, a libfranka error).
+
+    Raised by a backend's :meth:`RobotBackend.step` (or ``begin_motion``); ``kind`` is the exception class of
+    the robot's library (``ControlException``, ``NetworkException``, ...), ``reason`` its message (libfranka
+    names the reflex, e.g. ``communication_constraints_violation``). After it the robot takes no commands
+    until it is recovered: the executor ends the run with FLT526 and commands no stop.
+    """
+
+    def __init__(self, kind: str, reason: str) -> None:
+        super().__init__(f"{kind}: {reason}")
+        self.kind, self.reason = kind, reason
+
+
+@runtime_checkable
+class MotionLifecycle(Protocol):
+    """A backend that must be told where a motion starts and ends (libfranka's active control).
+
+    :meth:`begin_motion` opens the robot's joint-position control before a run's first command;
+    :meth:`end_motion` closes it after the last (the last command again, with ``motion_finished``). The
+    executor calls both around every run, safe stop included; a backend without them needs neither.
+    """
+
+    def begin_motion(self) -> None:
+        """Open the motion; the next :meth:`RobotBackend.read_state` is its first state."""
+        ...
+
+    def end_motion(self) -> None:
+        """Close the motion with the last command (the arm is at rest)."""
+        ...
+
+
+@runtime_checkable
+class RobotPaced(Protocol):
+    """A backend whose :meth:`RobotBackend.step` blocks until the robot's next state (the Franka at 1 kHz).
+
+    The executor's clock then never waits (a second wall-clock grid would delay the command against the
+    robot's cycle); ``period_s`` is the time the robot says passed between the last two states it read
+    (libfranka's ``Duration``): above ``dt``, states were sent that the loop never read.
+    """
+
+    @property
+    def period_s(self) -> float:
+        """Robot time between the last two states read (s)."""
+        ...
 
 
 @runtime_checkable

@@ -55,6 +55,7 @@ FLT522_TRACKING_ERROR = "FLT522"
 FLT523_STALE_SENSOR = "FLT523"
 FLT524_LOST_OBJECT = "FLT524"
 FLT525_STALE_SCENE = "FLT525"
+FLT526_ROBOT_REFLEX = "FLT526"
 
 FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT501_JOINT_POSITION, _E, "commanded joint position outside the Panda's range"),
@@ -82,6 +83,7 @@ FAULTS: tuple[FaultInfo, ...] = (
     FaultInfo(FLT523_STALE_SENSOR, _C, "the measured joint state has not changed for K ticks while motion is commanded"),
     FaultInfo(FLT524_LOST_OBJECT, _E, "the held object is no longer between the fingers"),
     FaultInfo(FLT525_STALE_SCENE, _E, "perception has not delivered a scene for longer than its bound"),
+    FaultInfo(FLT526_ROBOT_REFLEX, _C, "the robot aborted the motion (a libfranka reflex or error); recover before the next plan"),
 )
 
 _BY_CODE = {f.code: f for f in FAULTS}

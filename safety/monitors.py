@@ -23,6 +23,12 @@ fails it). Only when it fails do the joint-by-joint checks run to name the
 first violation, exactly as before. The rows ``dq`` and ``ddq`` of a passing
 call are the history of the next one: two row buffers take turns, so nothing
 is copied.
+
+An arm with a position-dependent speed bound (the FR3's
+:class:`~famhri_rt.safety.limits.VelocityEnvelope`) also has
+``dq_lower(q) <= dq <= dq_upper(q)`` checked (FLT502, ``"envelope": 1``),
+only where it is tighter than ``dq_max``: within ``(dq_max + offset)^2 /
+(2 decel)`` of a position limit.
 """
 
 from __future__ import annotations
@@ -36,7 +42,7 @@ import numpy as np
 from famhri_rt.safety.faults import (FLT501_JOINT_POSITION, FLT502_JOINT_VELOCITY, FLT503_JOINT_ACCELERATION,
                                      FLT504_JOINT_JERK, FLT505_CARTESIAN_SPEED, FLT506_WORKSPACE,
                                      FLT507_MIN_DISTANCE, FLT512_NON_FINITE, Fault)
-from famhri_rt.safety.limits import PANDA, JointLimits
+from famhri_rt.safety.limits import PANDA, JointLimits, VelocityEnvelope
 
 
 def _first_over(value: np.ndarray, limit: np.ndarray) -> int:
@@ -51,6 +57,7 @@ class JointMonitor:
     dt: float = 0.001
     limits: JointLimits = PANDA
     tol: float = 1e-6
+    envelope: VelocityEnvelope | None = None
     _dq_prev: np.ndarray | None = field(default=None, repr=False)
     _ddq_prev: np.ndarray | None = field(default=None, repr=False)
 
@@ -63,6 +70,9 @@ class JointMonitor:
         self._abs = np.zeros_like(self._bound)
         self._within = np.zeros(self._bound.shape, dtype=bool)
         self._size = self._bound.size
+        if self.envelope is not None:  # inside [free_lo, free_hi] the envelope is dq_max itself
+            gap = self.envelope.free_gap(lim.dq_max)
+            self._free_lo, self._free_hi = lim.q_min + gap, lim.q_max - gap
 
     def seed(self, dq: np.ndarray, ddq: np.ndarray | None = None) -> None:
         """Start from a known commanded velocity (and acceleration), e.g. at rest."""
@@ -84,12 +94,20 @@ class JointMonitor:
                 np.subtract(x[2], self._ddq_prev, out=x[3])
                 x[3] /= dt
             np.less_equal(np.abs(x, out=self._abs), self._bound, out=self._within)
-            if np.count_nonzero(self._within) == self._size:
+            if np.count_nonzero(self._within) == self._size and self._inside_envelope(q, dq):
                 # this call's rows are the next call's history; the other buffer is written next
                 self._dq_prev, self._ddq_prev = x[1], x[2]
                 self._x, self._x_next = self._x_next, x
                 return None
         return self._check_each(tick, q, dq)
+
+    def _inside_envelope(self, q: np.ndarray, dq: np.ndarray) -> bool:
+        """Whether ``dq`` respects the position-dependent bound at ``q`` (True without an envelope)."""
+        env = self.envelope
+        if env is None or (np.all(q >= self._free_lo) and np.all(q <= self._free_hi)):
+            return True
+        s = 1.0 + self.tol
+        return bool(np.all(dq <= env.upper(self.limits, q) * s) and np.all(dq >= env.lower(self.limits, q) * s))
 
     def _check_each(self, tick: int, q: np.ndarray, dq: np.ndarray) -> Fault | None:
         lim, s = self.limits, 1.0 + self.tol
@@ -105,6 +123,12 @@ class JointMonitor:
         if j >= 0:
             return Fault(FLT502_JOINT_VELOCITY, tick, {"joint": j + 1.0, "value": float(dq[j]),
                                                        "limit": float(lim.dq_max[j])})
+        if self.envelope is not None and not self._inside_envelope(q, dq):
+            up, lo = self.envelope.upper(lim, q) * s, self.envelope.lower(lim, q) * s
+            j = int(np.flatnonzero((dq > up) | (dq < lo))[0])
+            bound = up[j] if dq[j] > up[j] else lo[j]
+            return Fault(FLT502_JOINT_VELOCITY, tick, {"joint": j + 1.0, "value": float(dq[j]),
+                                                       "limit": float(bound), "envelope": 1.0})
         ddq = None if self._dq_prev is None else (dq - self._dq_prev) / self.dt
         dddq = None if ddq is None or self._ddq_prev is None else (ddq - self._ddq_prev) / self.dt
         self._dq_prev, self._ddq_prev = np.array(dq, dtype=float), ddq

@@ -4,6 +4,14 @@ The plan is verified against the scene the simulation exports (scene checks
 plus the kinematic pass); a plan with errors is refused before anything moves
 (exit 1). Otherwise it runs in the control loop, and the intended effects are
 judged by the simulation's predicates. Exit 0 only when the plan succeeded.
+
+``--robot franka:HOST --arm fr3 --scene SCENE.json`` runs it on a Franka Research 3 through libfranka
+(:mod:`famhri_rt.robots.franka_session`): the scene model comes from the file (a real robot has no ground
+truth), the kinematic pass and the loop use the FR3's limits, the arm first makes a verified joint move to
+the ready pose. There ``effects`` are not judged and ``success`` means completed without a fault; the
+metrics add the libfranka figures (``reflexes``, ``success_rate_min``, ``missed_states``, our tick from
+``readOnce`` to ``writeOnce``). The robot/arm pairs libfranka 0.21 cannot drive exit 2: ``franka`` with
+``panda`` (a Panda needs libfranka 0.9), ``sim`` with ``fr3`` (the MuJoCo model has the Panda's ranges).
 """
 
 from __future__ import annotations
@@ -29,6 +37,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     p.add_argument("--viewer", action="store_true", help="show the MuJoCo viewer (needs a display; implies --realtime)")
     p.add_argument("--realtime", action="store_true", help="pace the loop to the wall clock")
     p.add_argument("--speed", type=float, default=None, help="TCP speed bound in m/s (default 0.25)")
+    p.add_argument("--robot", default="sim", help="sim (default: the MuJoCo Panda) or franka:HOST (an FR3 through libfranka)")
+    p.add_argument("--arm", choices=("panda", "fr3"), default=None, help="arm model (default: panda on sim, fr3 on franka)")
+    p.add_argument("--scene", type=Path, help="scene model JSON (needed with --robot franka: a real robot has no ground truth)")
+    p.add_argument("--realtime-config", choices=("ignore", "enforce"), default="ignore",
+                   help="libfranka's RealtimeConfig: enforce refuses a kernel without PREEMPT_RT (default ignore)")
     p.set_defaults(func=run)
 
 
@@ -57,6 +70,11 @@ def run(args: argparse.Namespace) -> int:
     except (OSError, UnicodeDecodeError) as exc:
         print(f"famhri run-plan: cannot read {args.plan}: {exc}", file=sys.stderr)
         return 2
+    robot_choice = robot_option(args.robot, args.arm)
+    if isinstance(robot_choice, str):
+        print(f"famhri run-plan: {robot_choice}", file=sys.stderr)
+        return 2
+    host, arm = robot_choice
     cfg = ExecutorConfig(paced=args.realtime or args.viewer)
     if args.speed is not None:
         try:
@@ -64,6 +82,8 @@ def run(args: argparse.Namespace) -> int:
         except Exception as exc:  # MotionError: out of range
             print(f"famhri run-plan: --speed: {exc}", file=sys.stderr)
             return 2
+    if host is not None:
+        return _run_franka(args, text, host, replace(cfg, paced=True, cpu_time=True, arm=arm))
     print(f"building scenario {args.scenario} seed {args.seed} ...", file=sys.stderr)
     world = build_world(args.scenario, args.seed)
     channels = SimChannels(world)
@@ -116,6 +136,84 @@ def run(args: argparse.Namespace) -> int:
             print(f"fault {f['code']} at tick {f['tick']}: {f['title']} {f['values']}")
         print(" ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}" for k, v in metrics.items()))
         print("success" if success else "failed")
+    return 0 if success else 1
+
+
+def robot_option(robot: str, arm_name: str | None) -> tuple[str | None, Any] | str:
+    """``(host or None, arm model)`` from ``--robot`` and ``--arm``, or the usage error (exit 2)."""
+    from famhri_rt.safety.limits import arm_model
+
+    if robot == "sim":
+        if arm_name not in (None, "panda"):
+            return "--robot sim drives the MuJoCo Panda, whose model has the Panda's ranges: --arm fr3 needs --robot franka:HOST"
+        return None, arm_model("panda")
+    if robot.startswith("franka:") and robot[len("franka:"):]:
+        if arm_name == "panda":
+            return ("--robot franka drives a Franka Research 3 through libfranka 0.21, which cannot drive a Panda "
+                    "(it needs libfranka 0.9.x; see docs/franka.md): use --arm fr3")
+        return robot[len("franka:"):], arm_model("fr3")
+    return f"--robot must be sim or franka:HOST, got {robot!r}"
+
+
+def _run_franka(args: argparse.Namespace, text: str, host: str, cfg: Any) -> int:
+    """``run-plan`` on a Franka: verify against the scene file under the arm's limits, run, report."""
+    from famhri_rt.dsl.scene_io import load_scene
+    from famhri_rt.robots.franka import FrankaUnavailable
+    from famhri_rt.robots.franka_session import franka_metrics, open_session
+    from famhri_rt.robots.joint_move import JointMoveRefused
+    from famhri_rt.skills.reachability import ReachabilityCheck
+    from famhri_rt.speed_unit import measure_unit_us
+
+    if args.scene is None:
+        print("famhri run-plan: --robot franka needs --scene SCENE.json (a real robot has no ground-truth scene)",
+              file=sys.stderr)
+        return 2
+    try:
+        scene = load_scene(args.scene)
+    except Exception as exc:  # SceneError, OSError: the message names the file and the field
+        print(f"famhri run-plan: --scene: {exc}", file=sys.stderr)
+        return 2
+    name = "<stdin>" if args.plan == "-" else args.plan
+    result = analyse(text, scene, extra_checks=[ReachabilityCheck(cfg.skills, arm=cfg.arm)])
+    diags = [d.as_dict() for d in result.diagnostics]
+    if not result.ok or result.plan is None:
+        if args.json:
+            print(json.dumps(_outcome(False, False, [], diags, [], {})))
+        else:
+            print(to_text(result.diagnostics, name))
+            print("refused: the plan has errors; nothing moved")
+        return 1
+    unit = measure_unit_us()
+    print(f"connecting to the FR3 at {host} ...", file=sys.stderr)
+    try:
+        session = open_session(host, scene, cfg.arm, args.realtime_config, cfg)
+    except (FrankaUnavailable, ConnectionError, JointMoveRefused) as exc:
+        print(f"famhri run-plan: {exc}", file=sys.stderr)
+        return 2
+    try:
+        print(f"executing {len(result.plan.steps)} steps ...", file=sys.stderr)
+        run_result = session.run(result.plan)
+        log = session.arm.ticks
+    finally:
+        session.close()
+    unit_end = measure_unit_us()
+    unit_us = (unit + unit_end) / 2 if unit is not None and unit_end is not None else None
+    m = run_result.metrics
+    metrics: dict[str, Any] = {k: m[k] for k in ("duration_s", "tracking_rms_mm", "tracking_max_mm",
+                                                 "missed_deadlines", "min_distance_m")}
+    metrics["missed_deadlines"] = int(metrics["missed_deadlines"])
+    metrics.update(franka_metrics(log, unit_us))
+    metrics["reflexes"] = sum(f.code == "FLT526" for f in run_result.faults)
+    metrics["scheduling"] = session.arm.scheduling
+    faults = [f.to_json() for f in run_result.faults]
+    success = run_result.completed and not faults
+    if args.json:
+        print(json.dumps(_outcome(True, success, [], diags, faults, metrics)))
+    else:
+        for f in faults:
+            print(f"fault {f['code']} at tick {f['tick']}: {f['title']} {f.get('detail', '')}")
+        print(" ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}" for k, v in metrics.items()))
+        print("completed" if success else "failed")
     return 0 if success else 1
 
 

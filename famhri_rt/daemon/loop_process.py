@@ -336,8 +336,8 @@ def main(scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: Sce
         pass
 
 
-def jobs_main(conn: Connection, pin_cpu: int | None) -> None:
-    """Entry point of the job process (compiling and pre-segment checks for the loop)."""
+def jobs_main(conn: Connection, pin_cpu: int | None, arm: str = "panda") -> None:
+    """Entry point of the job process (compiling and pre-segment checks for the loop, under ``arm``'s limits)."""
     from famhri_rt.executor.offload import serve_jobs
 
     _die_with_parent()
@@ -347,4 +347,4 @@ def jobs_main(conn: Connection, pin_cpu: int | None) -> None:
             os.sched_setaffinity(0, {pin_cpu})
         except OSError:
             pass
-    serve_jobs(conn)
+    serve_jobs(conn, arm)

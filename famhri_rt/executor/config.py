@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from famhri_rt.ik.config import DiffIKConfig
 from famhri_rt.ik.dampers import DamperParams
+from famhri_rt.motion.joint_limits import ScaledJointLimits
 from famhri_rt.motion.limits import MotionLimits
+from famhri_rt.safety.limits import PANDA_ARM, ArmModel
+from famhri_rt.safety.monitors import JointMonitor
 from famhri_rt.safety.lost_object import OFFSET_MARGIN, WIDTH_MARGIN
 from famhri_rt.safety.stale_scene import SCENE_MAX_AGE
 from famhri_rt.safety.stale_sensor import MOTION_SPEED, STALE_TICKS
@@ -53,7 +56,12 @@ class ExecutorConfig:
       not close onto it);
     - ``lost_width_margin``, ``lost_offset_margin`` (m): FLT524 when the fingers
       close that much further than at the grasp, or the perceived held object
-      sits that much further from the TCP (:mod:`famhri_rt.safety.lost_object`).
+      sits that much further from the TCP (:mod:`famhri_rt.safety.lost_object`);
+    - ``arm``: the arm model (``--arm panda|fr3``) whose limits bound the QP, the
+      jerk filter, the monitors, the safe stop and the pre-segment IK;
+      ``diffik.limits`` and ``diffik.envelope`` follow it;
+    - ``rest_speed`` (rad/s): after the robot aborted a motion (FLT526) it brakes by
+      itself; the arm is at rest once every measured joint speed stays below this.
     """
 
     dt: float = 0.001
@@ -88,3 +96,18 @@ class ExecutorConfig:
     grasp_width_margin: float = 0.005
     lost_width_margin: float = WIDTH_MARGIN
     lost_offset_margin: float = OFFSET_MARGIN
+    arm: ArmModel = PANDA_ARM
+    rest_speed: float = 0.01
+
+    def __post_init__(self) -> None:
+        if self.diffik.limits is not self.arm.joints or self.diffik.envelope is not self.arm.envelope:
+            object.__setattr__(self, "diffik", replace(self.diffik, limits=self.arm.joints, envelope=self.arm.envelope))
+
+    @property
+    def joint_limits(self) -> ScaledJointLimits:
+        """The jerk filter's bounds: its default factors on the arm's table."""
+        return ScaledJointLimits(table=self.arm.joints)
+
+    def monitor(self) -> JointMonitor:
+        """A joint monitor of the commanded stream against the arm's table and envelope."""
+        return JointMonitor(self.dt, self.arm.joints, envelope=self.arm.envelope)

@@ -44,7 +44,7 @@ from famhri_rt.motion.joint_filter import JointCommandState, JointFilter
 from famhri_rt.motion.limits import MotionLimits
 from famhri_rt.motion.state import CartesianState
 from famhri_rt.safety.faults import FLT511_QP_FAILED, FLT513_TRAJECTORY_GENERATION, Fault
-from famhri_rt.safety.monitors import JointMonitor, check_cartesian_speed, check_min_distance, check_workspace
+from famhri_rt.safety.monitors import check_cartesian_speed, check_min_distance, check_workspace
 
 from .config import ExecutorConfig
 from .injection import LoopInjection
@@ -69,7 +69,7 @@ class Controller:
         self.ik = DiffIK(kin, cfg.diffik)
         self.field = DistanceField(kin, panda_proxies(), cfg.diffik.dampers.d_influence)
         self._rows = DamperRows.empty(max(cfg.diffik.max_collision_rows, 1), kin.nq)
-        self._v_max = min(cfg.speed_factor * cfg.motion.v_max, 1.7)  # m/s, the Cartesian speed monitor's bound
+        self._v_max = min(cfg.speed_factor * cfg.motion.v_max, cfg.arm.cartesian.v_max)  # m/s, FLT505's bound
         self._tcp_p = kin.data.oMf[kin.tcp_id].translation  # live view
         self.obstacles: list[Obstacle] = []
         self.restart(q0, scene)
@@ -79,8 +79,8 @@ class Controller:
         distance field (whose construction costs several ticks) are kept, as is the obstacle list of
         unchanged objects."""
         cfg, kin = self.cfg, self.kin
-        self.filter = JointFilter(q0, cfg.dt)
-        self.monitor = JointMonitor(cfg.dt)
+        self.filter = JointFilter(q0, cfg.dt, cfg.joint_limits)
+        self.monitor = cfg.monitor()
         self.monitor.seed(np.zeros(7))
         pose = kin.tcp_pose(q0)
         self.reference = CartesianReference(CartesianState.at_rest(pose.translation, pose.rotation), cfg.dt, cfg.motion)

@@ -56,16 +56,18 @@ from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import ObjectPose, PlanState, initial_state
 from famhri_rt.collision.swept import SweptChecker
 from famhri_rt.ik.pose_ik import FastPoseIK
+from famhri_rt.kinematics.ik import IKSettings
 from famhri_rt.kinematics.panda import PandaKinematics
+from famhri_rt.motion.brake import brake_limits
 from famhri_rt.kinematics.so3 import log3
-from famhri_rt.robot import Brakes, GripperCommand, JointCommand, RobotBackend
+from famhri_rt.motion.joint_filter import JointCommandState
+from famhri_rt.robot import Brakes, GripperCommand, JointCommand, MotionLifecycle, RobotAborted, RobotBackend, RobotPaced
 from famhri_rt.safety.deadline import DeadlineMonitor
 from famhri_rt.safety.faults import (FLT514_UNPLANNED_CONTACT, FLT515_SEGMENT_TIMEOUT, FLT516_GRASP_MISSED,
                                      FLT517_STEP_NOT_EXECUTABLE, FLT518_SWEPT_COLLISION, FLT519_SEGMENT_UNREACHABLE,
                                      FLT520_PATH_BLOCKED, FLT521_EXTERNAL_STOP, FLT522_TRACKING_ERROR,
-                                     FLT523_STALE_SENSOR, Fault)
+                                     FLT523_STALE_SENSOR, FLT526_ROBOT_REFLEX, Fault)
 from famhri_rt.safety.lost_object import LostObjectMonitor
-from famhri_rt.safety.monitors import JointMonitor
 from famhri_rt.safety.safe_stop import SafeStop, StopReport
 from famhri_rt.safety.stale_scene import SceneFreshness
 from famhri_rt.safety.stale_sensor import StaleSensorMonitor
@@ -130,7 +132,7 @@ class Executor:
         self.robot, self.perception, self.contact_sensor, self.probe = robot, perception, contacts, probe
         self.cfg = config or ExecutorConfig()
         self.kin = kinematics or PandaKinematics()
-        self.checker = SegmentChecker(FastPoseIK(), SweptChecker(self.kin))  # Newton first, IPOPT as fallback
+        self.checker = SegmentChecker(FastPoseIK(IKSettings(limits=self.cfg.arm.joints)), SweptChecker(self.kin))  # Newton, then IPOPT
         self.inject = LoopInjection()  # fault injection at chosen ticks (tests, the fault campaign)
         self.on_tick: list[Callable[[int], None]] = []  # called after each tick (fault injection, viewers)
         self.unplanned_contact: tuple[str, str] | None = None  # what touched, for the fault report
@@ -143,6 +145,7 @@ class Executor:
         self.last_compute = self.last_lateness = 0.0  # the latest tick's compute time and wake-up lateness (s)
         self._stop = StopRequest()
         self._ctrl: Controller | None = None
+        self.aborted: RobotAborted | None = None  # the robot's abort that ended the last run (FLT526)
 
     @property
     def overrun_ticks(self) -> set[int]:
@@ -172,10 +175,31 @@ class Executor:
     # -- the loop --------------------------------------------------------------------------
 
     def run(self, plan: Plan) -> ExecutionResult:
-        """Execute ``plan`` (already verified); returns the outcome, never raises on faults."""
+        """Execute ``plan`` (already verified); returns the outcome, never raises on faults.
+
+        A robot with a motion lifecycle (:class:`~famhri_rt.robot.MotionLifecycle`, the Franka) has its motion
+        opened before the first command and closed after the last, safe stop included; a robot that refuses
+        to open it ends the run at once with FLT526, nothing commanded.
+        """
         self._stop.arm()
+        self.aborted: RobotAborted | None = None
+        lifecycle = isinstance(self.robot, MotionLifecycle)
         try:
-            return self._run(plan)
+            if lifecycle:
+                try:
+                    self.robot.begin_motion()  # type: ignore[attr-defined]
+                except RobotAborted as exc:
+                    self.aborted = exc
+                    return ExecutionResult(False, 0, [_aborted_fault(exc, self.k)])
+            result = self._run(plan)
+            if lifecycle and self.aborted is None:
+                try:
+                    self.robot.end_motion()  # type: ignore[attr-defined]
+                except RobotAborted as exc:
+                    self.aborted = exc
+                    result.completed = False
+                    result.faults.append(_aborted_fault(exc, self.k))
+            return result
         finally:
             self._stop.disarm()
 
@@ -187,10 +211,11 @@ class Executor:
             self.robot.release_brakes()  # a new run: the last stop's brakes are let go
         st = self.robot.read_state()
         self.measured = st
+        q0 = st.q if st.q_commanded is None else st.q_commanded  # a real arm's command stream goes on from q_d
         if self._ctrl is None:
-            self._ctrl = Controller(self.kin, st.q, scene, cfg)
+            self._ctrl = Controller(self.kin, q0, scene, cfg)
         else:  # later runs keep the QP and the distance field (built once: several ticks' worth of work)
-            self._ctrl.restart(st.q, scene)
+            self._ctrl.restart(q0, scene)
         self.ctrl = self._ctrl
         self.ctrl.inject = self.inject
         self.ctrl.gripper_width = st.gripper_width
@@ -199,7 +224,11 @@ class Executor:
         self.stale = StaleSensorMonitor(cfg.stale_ticks, cfg.stale_motion_speed)
         self.freshness = SceneFreshness(cfg.dt, cfg.scene_max_age)
         self.lost: LostObjectMonitor | None = None
-        self.clock = self.pace if self.pace is not None else (WallClock(cfg.dt) if cfg.paced else SimClock())
+        self.robot_paced = isinstance(self.robot, RobotPaced)  # the robot's state stream is the clock: never wait
+        if self.robot_paced:
+            self.clock = SimClock()
+        else:
+            self.clock = self.pace if self.pace is not None else (WallClock(cfg.dt) if cfg.paced else SimClock())
         self.rec = Recorder()
         self.k, self._t_start, self._wall0 = 0, st.t, time.perf_counter()
         self.segment: Segment | None = None
@@ -332,9 +361,19 @@ class Executor:
             t_wall = time.perf_counter()
             time.sleep(2 * cfg.dt)
             compute += time.perf_counter() - t_wall
-        late = self.last_lateness = self.clock.wait(k)
+        late = self.clock.wait(k)
+        stall = inj.stall_ticks.get(k)
+        if stall:
+            stall_after_write = getattr(self.robot, "stall_after_write", None)
+            if stall_after_write is not None:
+                stall_after_write(stall)
+            else:
+                time.sleep(stall)
+        self._step_robot(k)
+        if self.robot_paced:  # states the robot sent that the loop never read
+            late = max(0.0, self.robot.period_s - cfg.dt)  # type: ignore[attr-defined]
+        self.last_lateness = late
         self.rec.lateness.append(late)
-        self.robot.step()
         t1 = now()
         meas = self.measured = self.robot.read_state()
         measured_fault = None
@@ -364,6 +403,14 @@ class Executor:
             scene = self._poll_scene(depends=seg is not None and seg.kind == "move")
             if self.lost is not None:
                 self._check_perceived(k, scene)
+
+    def _step_robot(self, k: int) -> None:
+        """:meth:`RobotBackend.step`; a robot that aborts the motion (a reflex) ends the run with FLT526."""
+        try:
+            self.robot.step()
+        except RobotAborted as exc:
+            self.aborted = exc
+            raise _Stopped(_aborted_fault(exc, k)) from exc
 
     def _check_perceived(self, k: int, scene: Scene) -> None:
         lost = self.lost
@@ -519,8 +566,10 @@ class Executor:
         (:class:`~famhri_rt.robot.Brakes`): the servo is then not trusted to hold the arm.
         """
         cfg = self.cfg
-        stop = SafeStop(fault, self.ctrl.state, self.k, cfg.dt)
-        monitor = JointMonitor(cfg.dt)
+        if self.aborted is not None:
+            return self._passive_stop(fault), []
+        stop = SafeStop(fault, self.ctrl.state, self.k, cfg.dt, brake_limits(cfg.arm.joints))
+        monitor = cfg.monitor()
         monitor.seed(self.ctrl.state.dq, self.ctrl.state.ddq)
         violations: list[Fault] = []
         now = time.thread_time if cfg.cpu_time else time.perf_counter
@@ -534,7 +583,12 @@ class Executor:
             self.robot.write_command(JointCommand(s.q, s.dq))
             self.last_compute = now() - t0
             self.last_lateness = self.clock.wait(self.k)
-            self.robot.step()
+            try:
+                self.robot.step()
+            except RobotAborted as exc:  # a reflex during the stop: the robot brakes by itself from here
+                self.aborted = exc
+                violations.append(_aborted_fault(exc, self.k))
+                return self._passive_stop(fault, stop.start_tick), violations
             for hook in self.on_brake_tick:
                 hook(self.k)
             self.k += 1
@@ -542,6 +596,35 @@ class Executor:
             if rest_for == 1 and fault.code in BRAKE_AT_REST and isinstance(self.robot, Brakes):
                 self.robot.engage_brakes()
         return stop.report(), violations
+
+
+    def _passive_stop(self, fault: Fault, start_tick: int | None = None, hold: float = 0.2) -> StopReport:
+        """After the robot aborted the motion it takes no command and brakes by itself: read its state until
+        the measured joint speeds stay below ``rest_speed`` for ``hold`` s (at most 10 s); the rest tick is
+        when they first did. Every tick is logged (the brake-tick hooks run) so that the record is complete."""
+        cfg, start = self.cfg, self.k if start_tick is None else start_tick
+        rest_tick, still, limit = None, 0, self.k + int(10.0 / cfg.dt)
+        while still < int(hold / cfg.dt) and self.k < limit:
+            try:
+                self.robot.step()
+                meas = self.measured = self.robot.read_state()
+            except RobotAborted:  # the connection is gone: nothing more can be read
+                break
+            self.commanded = JointCommandState(meas.q, meas.dq, np.zeros_like(meas.q))
+            for hook in self.on_brake_tick:
+                hook(self.k)
+            self.k += 1
+            if float(np.max(np.abs(meas.dq))) < cfg.rest_speed:
+                still += 1
+                rest_tick = self.k if rest_tick is None else rest_tick
+            else:
+                still, rest_tick = 0, None
+        return StopReport(fault, start, rest_tick)
+
+
+def _aborted_fault(exc: RobotAborted, tick: int) -> Fault:
+    """FLT526 for an abort of the robot, its library's exception and reason in the detail."""
+    return Fault(FLT526_ROBOT_REFLEX, tick, {}, f"{exc.kind}: {exc.reason}")
 
 
 def _refresh(sym: PlanState, scene: Scene) -> PlanState:

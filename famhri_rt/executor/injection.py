@@ -11,7 +11,12 @@ skipped or faked downstream of the injection point:
 - ``qp_fail_ticks``: the diff-IK result of the tick is treated as failed
   (FLT511 through the controller's failed-QP path);
 - ``non_finite_ticks``: the tick's command carries a NaN on joint 1 (the
-  joint monitor reports FLT512 and the command is never written).
+  joint monitor reports FLT512 and the command is never written);
+- ``stall_ticks``: tick -> seconds the loop sleeps after the tick's command was
+  sent, outside the measured compute (so the hard bound cannot fire first): on
+  the Franka between ``writeOnce`` and ``readOnce``
+  (:meth:`~famhri_rt.robots.franka.FrankaArm.stall_after_write`), where 30 ms
+  ends in libfranka's ``communication_constraints_violation`` (FLT526).
 
 The simulation's helpers (``famhri_rt.sim.loop_faults``) fill these in.
 """
@@ -29,3 +34,4 @@ class LoopInjection:
     compute_times: dict[int, float] = field(default_factory=dict)
     qp_fail_ticks: set[int] = field(default_factory=set)
     non_finite_ticks: set[int] = field(default_factory=set)
+    stall_ticks: dict[int, float] = field(default_factory=dict)

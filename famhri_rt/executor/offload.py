@@ -77,16 +77,18 @@ def run_job(job: str, args: tuple[Any, ...], checker: Any) -> Any:
     raise ValueError(f"unknown job {job!r}")
 
 
-def serve_jobs(conn: Connection) -> None:
+def serve_jobs(conn: Connection, arm: str = "panda") -> None:
     """Answer jobs from ``conn`` until it closes: ``(ticket, job, args)`` in, ``(ticket, result)`` out, where a
     job that raised answers its exception (or a ``RuntimeError`` naming it when it cannot be pickled)."""
     from famhri_rt.collision.swept import SweptChecker
     from famhri_rt.ik.pose_ik import FastPoseIK
+    from famhri_rt.kinematics.ik import IKSettings
     from famhri_rt.kinematics.panda import PandaKinematics
+    from famhri_rt.safety.limits import arm_model
 
     from .segment_check import SegmentChecker
 
-    checker = SegmentChecker(FastPoseIK(), SweptChecker(PandaKinematics()))
+    checker = SegmentChecker(FastPoseIK(IKSettings(limits=arm_model(arm).joints)), SweptChecker(PandaKinematics()))
     while True:
         try:
             ticket, job, args = conn.recv()

@@ -8,15 +8,20 @@ Three intervals are intersected, joint by joint:
   upper bound, ``dq <= min(k_limit g, sqrt(2 f_a ddq_max g))`` when ``g >= 0``
   (the second term is the largest speed from which the joint can still stop
   before the bound) and ``dq <= k_limit g < 0`` when the margin is already
-  entered (a push back); the same mirrored for the lower bound.
+  entered (a push back); the same mirrored for the lower bound;
+- the arm's position-dependent speed bound, where it has one (the FR3's
+  :class:`~famhri_rt.safety.limits.VelocityEnvelope`, libfranka's rate
+  limiting): ``f_v dq_lower(q) <= dq <= f_v dq_upper(q)``, which falls to 0 a
+  few mrad before each position limit.
 
 If the intersection is empty (the joint moves too fast toward a bound to stop
 in one tick of bounded deceleration), the acceleration interval wins: the
 bound collapses to the point of that interval closest to the position bound,
 and ``relaxed`` reports it. The QP stays feasible; the monitors judge.
 
-Far from every position bound (gap ``g >= g_far``, beyond which neither
-position rule can be tighter than the velocity bound) only the velocity and
+Far from every position bound (gap ``g >= g_far``, beyond which no
+position rule can be tighter than the velocity bound; with an envelope also
+``g + margin >= (dq_max + offset)^2 / (2 decel)``) only the velocity and
 acceleration intervals matter; :meth:`JointVelocityBounds.into` checks that
 case first, on ``q`` directly (``g >= g_far`` is
 ``q_min + margin + g_far <= q <= q_max - margin - g_far``), and writes the two
@@ -47,8 +52,11 @@ class JointVelocityBounds:
         self.q_b = np.stack([lim.q_max - cfg.q_margin, -(lim.q_min + cfg.q_margin)])
         self.sign = np.array([[1.0], [-1.0]])
         self.k = cfg.k_limit
-        # Beyond this gap neither position rule can be tighter than the velocity bound.
+        # Beyond this gap no position rule can be tighter than the velocity bound.
         self.g_far = np.maximum(self.v**2 / self.a2, self.v / self.k)
+        self.limits, self.envelope, self.f_v = lim, cfg.envelope, cfg.velocity_factor
+        if cfg.envelope is not None:
+            self.g_far = np.maximum(self.g_far, cfg.envelope.free_gap(lim.dq_max) - cfg.q_margin)
         self._q_far_hi = self.q_b[0] - self.g_far[0]
         self._q_far_lo = -(self.q_b[1] - self.g_far[1])
         self._v, self._step = self.v[0].copy(), self.step[0].copy()
@@ -76,6 +84,9 @@ class JointVelocityBounds:
             b = np.minimum(self.v, acc)
             return -b[1], b[0], False
         pos = np.minimum(self.k * g, np.sqrt(self.a2 * np.maximum(g, 0.0)))
+        if self.envelope is not None:
+            env = np.stack([self.envelope.upper(self.limits, q), -self.envelope.lower(self.limits, q)])
+            pos = np.minimum(pos, self.f_v * env)
         b = np.minimum(np.minimum(self.v, acc), pos)
         if (b[0] + b[1]).min() >= 0.0:
             return -b[1], b[0], False

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 from famhri_rt.ik.dampers import DamperParams
 from famhri_rt.ik.errors import DiffIKConfigError
-from famhri_rt.safety.limits import PANDA, JointLimits
+from famhri_rt.safety.limits import PANDA, JointLimits, VelocityEnvelope
 
 
 @dataclass(frozen=True)
@@ -22,7 +22,8 @@ class DiffIKConfig:
       along the (unit) null-space direction, its speed capped;
     - ``q_margin`` (rad), ``k_limit`` (1/s): joint-position bounds as velocity bounds;
     - ``velocity_factor``, ``acceleration_factor``: fractions of the Panda table;
-    - ``max_collision_rows``, ``slack_weight``: damper rows and their shared slack.
+    - ``max_collision_rows``, ``slack_weight``: damper rows and their shared slack;
+    - ``limits``: the arm's joint table; ``envelope``: its position-dependent speed bound (the FR3's), or None.
     """
 
     dt: float = 0.001
@@ -44,6 +45,7 @@ class DiffIKConfig:
     slack_weight: float = 1e4
     dampers: DamperParams = field(default_factory=DamperParams)
     limits: JointLimits = PANDA
+    envelope: VelocityEnvelope | None = None
 
     def __post_init__(self) -> None:
         positive = ("dt", "k_position", "k_rotation", "w_linear", "w_angular", "k_limit", "slack_weight",

@@ -88,8 +88,8 @@ class PoseNewton:
         self.model = load_panda_model()
         self.data = self.model.createData()
         self.frame = self.model.getFrameId(frame)
-        self.q_lo = self.model.lowerPositionLimit + self.settings.margin
-        self.q_hi = self.model.upperPositionLimit - self.settings.margin
+        self.q_lo = self.settings.limits.q_min + self.settings.margin
+        self.q_hi = self.settings.limits.q_max - self.settings.margin
         st = self.settings
         self._w6 = np.array([[st.w_position]] * 3 + [[st.w_rotation]] * 3)
         self._ws_eye = st.w_posture * np.eye(self.model.nq)

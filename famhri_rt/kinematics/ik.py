@@ -25,12 +25,15 @@ import numpy as np
 from famhri_rt.kinematics.casadi_fk import chain_constants, fk_expression
 from famhri_rt.kinematics.panda import TCP_FRAME, load_panda_model
 from famhri_rt.kinematics.so3 import log3
+from famhri_rt.safety.limits import PANDA, JointLimits
 
 
 @dataclass(frozen=True)
 class IKSettings:
-    """Weights, joint-limit margin (rad) and acceptance tolerances (m, rad)."""
+    """Weights, joint-limit margin (rad), acceptance tolerances (m, rad) and the arm's joint ranges
+    (``limits.q_min``, ``limits.q_max``: the Panda's by default, the FR3's with ``--arm fr3``)."""
 
+    limits: JointLimits = PANDA
     margin: float = 0.05
     w_position: float = 1e4
     w_rotation: float = 1e3
@@ -73,8 +76,8 @@ class PandaIK:
                 "ipopt.max_iter": s.max_iter, "ipopt.tol": 1e-12, "ipopt.acceptable_tol": 1e-10}
         self._solver = ca.nlpsol("panda_ik", "ipopt", {"x": q, "p": par, "f": cost}, opts)
         self._fk = ca.Function("fk", [q], [p, R])
-        self.q_lo = model.lowerPositionLimit + s.margin
-        self.q_hi = model.upperPositionLimit - s.margin
+        self.q_lo = s.limits.q_min + s.margin
+        self.q_hi = s.limits.q_max - s.margin
 
     def fk(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """TCP position (m) and rotation matrix from the casadi model."""

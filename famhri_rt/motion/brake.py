@@ -26,13 +26,21 @@ profile up to whole ticks): every safe stop is at rest within 0.328 s.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import ruckig
 
 from famhri_rt.motion.joint_filter import JointCommandState
 from famhri_rt.motion.joint_limits import ScaledJointLimits
+from famhri_rt.safety.limits import JointLimits
 
 BRAKE_LIMITS = ScaledJointLimits(velocity=1.0, acceleration=0.9, jerk=0.5)
+
+
+def brake_limits(table: JointLimits) -> ScaledJointLimits:
+    """The brake's factors (``BRAKE_LIMITS``) on another arm's joint table (the FR3's)."""
+    return replace(BRAKE_LIMITS, table=table)
 
 
 def brake_time(dq: np.ndarray, ddq: np.ndarray | None = None, limits: ScaledJointLimits = BRAKE_LIMITS) -> float:
@@ -55,6 +63,13 @@ def brake_time(dq: np.ndarray, ddq: np.ndarray | None = None, limits: ScaledJoin
 BRAKE_TIME_TOP_SPEED: float = brake_time(BRAKE_LIMITS.table.dq_max)
 #: Every safe stop is at rest within this (s): the top-speed brake time plus 2 ticks of 1 ms.
 BRAKE_TIME_BOUND: float = BRAKE_TIME_TOP_SPEED + 0.002
+
+
+def brake_time_bound(table: JointLimits) -> float:
+    """:data:`BRAKE_TIME_BOUND` of the arm with joint table ``table`` (s): its top-speed brake time plus 2
+    ticks. The FR3's (0.5898 s, joint 5 or 7 at 5.26 rad/s under 9 rad/s^2 and 2500 rad/s^3) is longer than
+    the Panda's: its wrist joints are faster and its accelerations lower."""
+    return brake_time(table.dq_max, limits=brake_limits(table)) + 0.002
 
 
 class JointBrake:

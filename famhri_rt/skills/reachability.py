@@ -47,10 +47,10 @@ from famhri_rt.dsl.resolve import resolve_step
 from famhri_rt.dsl.scene import Scene
 from famhri_rt.dsl.state import PlanState
 from famhri_rt.ik.pose_ik import NEWTON_STATUS, FastPoseIK
-from famhri_rt.kinematics.ik import IKResult, PandaIK
+from famhri_rt.kinematics.ik import IKResult, IKSettings, PandaIK
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.robot import READY_Q
-from famhri_rt.safety.limits import PANDA
+from famhri_rt.safety.limits import PANDA_ARM, ArmModel
 
 from .compile import SkillError, compile_step
 from .config import SkillConfig
@@ -73,9 +73,10 @@ class ReachabilityCheck:
     name = "kinematics"
     scene_free = False
 
-    def __init__(self, skills: SkillConfig = SkillConfig(), start_q: np.ndarray = READY_Q, exact: bool = False) -> None:
-        self.skills, self.start_q, self.exact = skills, np.asarray(start_q, dtype=float), exact
-        self.ik = PandaIK()
+    def __init__(self, skills: SkillConfig = SkillConfig(), start_q: np.ndarray = READY_Q, exact: bool = False,
+                 arm: ArmModel = PANDA_ARM) -> None:
+        self.skills, self.start_q, self.exact, self.arm = skills, np.asarray(start_q, dtype=float), exact, arm
+        self.ik = PandaIK(IKSettings(limits=arm.joints))
         self.fast = None if exact else FastPoseIK(exact=self.ik)
         self.kin = PandaKinematics()
         self.poser = CapsulePoser(self.kin, panda_proxies())
@@ -121,9 +122,9 @@ class ReachabilityCheck:
             seeds = [self.q, self.start_q]
             if isinstance(ctx.step, Rotate):
                 q7 = self._wrist_after(np.deg2rad(ctx.step.degrees))
-                lo, hi = PANDA.q_min[6] + self.ik.settings.margin, PANDA.q_max[6] - self.ik.settings.margin
+                lo, hi = self.arm.joints.q_min[6] + self.ik.settings.margin, self.arm.joints.q_max[6] - self.ik.settings.margin
                 if not lo <= q7 <= hi:
-                    yield Finding(FAM403, f"rotate by {ctx.step.degrees:g} degrees turns joint 7 from {self.q[6]:.2f} to {q7:.2f} rad, beyond its range [{PANDA.q_min[6]:.4f}, {PANDA.q_max[6]:.4f}]", ctx.index, "degrees")
+                    yield Finding(FAM403, f"rotate by {ctx.step.degrees:g} degrees turns joint 7 from {self.q[6]:.2f} to {q7:.2f} rad, beyond its range [{self.arm.joints.q_min[6]:.4f}, {self.arm.joints.q_max[6]:.4f}]", ctx.index, "degrees")
                     return
                 seeds = [np.concatenate([self.q[:6], [q7]]), *seeds]
             r, low = self._solve_clear(seg.position, seg.rotation, seeds, scene.table_height, ik)
@@ -151,7 +152,7 @@ class ReachabilityCheck:
         """IK from each seed in turn (then seeds aimed at the target's azimuth, with the wrist turned by
         +-90 degrees) until a solution keeps the arm above the table; returns it and its lowest point (m)."""
         aim = np.array(self.start_q, dtype=float)
-        aim[0] = float(np.clip(np.arctan2(p[1], p[0]), PANDA.q_min[0], PANDA.q_max[0]))
+        aim[0] = float(np.clip(np.arctan2(p[1], p[0]), self.arm.joints.q_min[0], self.arm.joints.q_max[0]))
         extra = [aim] + [np.concatenate([s[:6], [s[6] + d]]) for s in (seeds[0], aim) for d in (np.pi / 2, -np.pi / 2)]
         best: tuple[IKResult, float] | None = None
         for seed in [*seeds, *extra]:

@@ -1,0 +1,146 @@
+"""One Franka session: the arm, its gripper process, the job process, the ready move and the executor.
+
+The composition the Franka paths share (``famhri run-plan --robot franka:HOST``, the Franka tests and
+``benchmarks/bench_franka.py``). Per libfranka's budget, nothing slow runs between two ticks of the loop
+thread: compiling a step and the pre-segment checks go to a ``spawn``ed job process
+(:class:`~famhri_rt.executor.offload.PipeOffload`, as in the daemon), the gripper has its own process
+(:mod:`.franka_gripper`), and the scene comes from a file (:mod:`.scene_feed`). The arm is opened in the
+calling thread, which must be the thread that runs the loop.
+
+:func:`franka_metrics` turns the backend's per-cycle log into the figures every Franka path reports:
+``success_rate_min`` (libfranka's ``control_command_success_rate``, from the 100th cycle of each motion),
+``missed_states`` (sum over cycles of ``Duration`` in ms less 1: states the robot sent that we never read),
+and our compute per cycle from ``readOnce`` returning to ``writeOnce`` being called (``tick_p50_us``,
+``tick_p99_us``, ``tick_max_us``), in ``pink.solve_ik`` units too where a unit was measured.
+"""
+
+from __future__ import annotations
+
+import gc
+import multiprocessing as mp
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from famhri_rt.dsl.primitives import Plan
+from famhri_rt.dsl.scene import Scene
+from famhri_rt.executor.config import ExecutorConfig
+from famhri_rt.executor.executor import ExecutionResult, Executor
+from famhri_rt.executor.offload import PipeOffload
+from famhri_rt.robot import READY_Q
+from famhri_rt.safety.limits import FR3_ARM, ArmModel
+
+from .franka import FrankaArm, TickLog
+from .franka_gripper import FrankaGripper
+from .joint_move import plan_joint_move, run_joint_move
+from .scene_feed import SceneFileFeed
+
+#: Cycles of each motion before libfranka's success rate counts (its window fills over the first 100).
+WARM_CYCLES = 100
+
+
+@dataclass
+class FrankaSession:
+    """The parts of a session (see the module docstring); :meth:`close` ends the processes."""
+
+    arm: FrankaArm
+    feed: SceneFileFeed
+    executor: Executor
+    jobs: Any
+    ready_move_s: float = 0.0
+
+    def run(self, plan: Plan) -> ExecutionResult:
+        """Execute a verified plan, with Python's cyclic collector off (a full collection stops the interpreter
+        for milliseconds: lost cycles); what exists at the start is frozen out of it, as in the daemon's loop."""
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        try:
+            return self.executor.run(plan)
+        finally:
+            gc.enable()
+            gc.unfreeze()
+
+    def close(self) -> None:
+        """Stop the job process and the gripper process; drop the connection."""
+        try:
+            self._jobs_conn.send(None)
+        except (AttributeError, OSError):
+            pass
+        self.jobs.terminate()
+        self.jobs.join(2.0)
+        self.arm.close()
+
+
+def open_session(host: str, scene: Scene, arm_model: ArmModel = FR3_ARM, realtime: str = "ignore",
+                 config: ExecutorConfig | None = None, go_ready: bool = True) -> FrankaSession:
+    """Connect to the FR3 at ``host``, start the job and gripper processes, move to the ready pose."""
+    from famhri_rt.daemon import loop_process
+
+    ctx = mp.get_context("spawn")
+    jobs_loop, jobs_worker = ctx.Pipe()
+    jobs = ctx.Process(target=loop_process.jobs_main, args=(jobs_worker, None, arm_model.name), name="famhri-jobs",
+                       daemon=True)
+    jobs.start()
+    gripper = FrankaGripper(host)
+    _pin_loop_thread(others=(jobs.pid, gripper.process.pid))
+    arm = FrankaArm(host, realtime, gripper)
+    ready_s = 0.0
+    if go_ready:
+        st = arm.read_state()
+        start = st.q_commanded if st.q_commanded is not None else st.q
+        if float(np.max(np.abs(start - READY_Q))) > 1e-3:
+            move = plan_joint_move(start, READY_Q, arm_model)
+            run_joint_move(arm, move)
+            ready_s = move.duration
+    feed = SceneFileFeed(scene, arm)
+    cfg = config or ExecutorConfig(paced=True, cpu_time=True, arm=arm_model)
+    executor = Executor(arm, feed, None, None, cfg)
+    executor.offload = PipeOffload(jobs_loop)
+    feed.executor = executor
+    executor.warm_up()
+    session = FrankaSession(arm, feed, executor, jobs, ready_s)
+    session._jobs_conn = jobs_loop  # type: ignore[attr-defined]
+    arm.ticks.clear()
+    return session
+
+
+def _pin_loop_thread(others: tuple[int | None, ...] = ()) -> int | None:
+    """Pin the calling (loop) thread to the last CPU, as the daemon's loop does, and the processes ``others``
+    (pids: the job and gripper processes) to the rest, where franka-sim also runs
+    (:func:`~.franka_sim_process.cpus_off_loop`). Returns the loop's CPU (None on one CPU)."""
+    import os
+
+    try:
+        cpus = sorted(os.sched_getaffinity(0))
+        if len(cpus) < 2:
+            return None
+        for pid in others:
+            if pid is not None:
+                os.sched_setaffinity(pid, set(cpus[:-1]))
+        os.sched_setaffinity(0, {cpus[-1]})
+        return cpus[-1]
+    except (OSError, AttributeError):
+        return None
+
+
+def franka_metrics(log: TickLog, unit_us: float | None = None) -> dict[str, Any]:
+    """The Franka figures of a cycle log (see the module docstring); ``None`` where there were no cycles."""
+    compute = np.asarray(log.compute) * 1e6
+    period_ms = np.asarray(log.period) * 1e3
+    rate = np.asarray(log.success_rate)
+    warm = np.asarray(log.motion_cycle) >= WARM_CYCLES
+    out: dict[str, Any] = {
+        "cycles": int(len(compute)),
+        "success_rate_min": float(rate[warm].min()) if warm.any() else None,
+        "missed_states": int(round(float(np.maximum(period_ms - 1.0, 0.0).sum()))) if len(period_ms) else 0,
+        "tick_p50_us": float(np.median(compute)) if len(compute) else None,
+        "tick_p99_us": float(np.percentile(compute, 99)) if len(compute) else None,
+        "tick_max_us": float(compute.max()) if len(compute) else None,
+        "unit_us": unit_us,
+    }
+    for key in ("p50", "p99"):
+        v = out[f"tick_{key}_us"]
+        out[f"tick_{key}_units"] = v / unit_us if (v is not None and unit_us) else None
+    return out

@@ -1,0 +1,95 @@
+"""The FR3 backend through libfranka against franka-sim (both enforcement flags): the motion lifecycle, the
+verified ready move, a 30 ms stall ending in libfranka's communication reflex as FLT526 (never a crash), the
+passive stop after it, recovery, and an external stop through the safe stop, with no reflex."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import pytest
+
+from famhri_rt.dsl.analysis import analyse
+from famhri_rt.dsl.scene_io import load_scene
+from famhri_rt.executor.config import ExecutorConfig
+from famhri_rt.robot import READY_Q, RobotAborted
+from famhri_rt.robots.franka_sim_process import FrankaSimServer, availability, cpus_off_loop
+from famhri_rt.robots.joint_move import JointMoveRefused, plan_joint_move, run_joint_move
+from famhri_rt.safety.faults import FLT521_EXTERNAL_STOP, FLT526_ROBOT_REFLEX
+from famhri_rt.safety.limits import FR3_ARM, PANDA_ARM
+
+pytest.importorskip("pylibfranka")
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+FRANKA_SIM_START = np.array([0.0, 0.0, 0.0, -1.57, 0.0, 1.57, 0.785])
+
+
+@pytest.fixture(scope="module")
+def session():
+    found = availability()
+    if not found.ok:
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"franka-sim is missing under CI: {found.reason}; {found.install_line}")
+        pytest.skip(f"franka-sim is not installed ({found.reason}): {found.install_line}")
+    from famhri_rt.robots.franka_session import open_session
+
+    scene = load_scene(os.path.join(ROOT, "examples", "scene.json"))
+    with FrankaSimServer(gripper_object_width=0.05, cpus=cpus_off_loop()):
+        s = open_session("127.0.0.1", scene, FR3_ARM, config=ExecutorConfig(paced=True, cpu_time=True, arm=FR3_ARM))
+        yield s
+        s.close()
+
+
+def test_the_session_starts_at_the_ready_pose_after_a_verified_move(session):
+    st = session.arm.read_state()
+    assert session.ready_move_s > 0.5  # franka-sim starts elsewhere: a real move was made
+    assert np.max(np.abs(st.q - READY_Q)) < 2e-3
+    assert np.max(np.abs(st.q_commanded - READY_Q)) < 1e-9
+    assert not session.arm.in_motion  # between plans nothing is commanded
+
+
+def test_a_move_that_the_panda_allows_but_the_fr3_does_not_is_refused_before_it_is_sent():
+    q = READY_Q.copy()
+    q[5] = 0.2  # joint 6 below the FR3's 0.5445 rad (the Panda's range starts at -0.0175)
+    plan_joint_move(READY_Q, q, PANDA_ARM)
+    with pytest.raises(JointMoveRefused, match="joint 6"):
+        plan_joint_move(READY_Q, q, FR3_ARM)
+
+
+def test_a_stall_after_write_ends_in_the_communication_reflex_as_flt526_then_recovery(session):
+    plan = analyse('{"steps": [{"action": "move_to", "target": "cup_2"}]}', session.feed.base).plan
+    ex = session.executor
+    ex.inject.stall_ticks = {20: 0.03}  # during the first compile: the arm holds still, then nothing arrives
+    try:
+        result = session.run(plan)
+    finally:
+        ex.inject.stall_ticks = {}
+    assert not result.completed
+    assert [f.code for f in result.faults] == [FLT526_ROBOT_REFLEX]
+    assert "communication_constraints_violation" in result.faults[0].detail
+    assert result.stop is not None and result.stop.rest_tick is not None  # the passive stop saw the arm at rest
+    assert not session.arm.in_motion
+    with pytest.raises(RobotAborted):  # the robot takes no motion before recovery
+        session.arm.begin_motion()
+    session.arm.recover()
+    st = session.arm.read_state()
+    back = plan_joint_move(st.q_commanded, READY_Q, FR3_ARM)
+    run_joint_move(session.arm, back)  # recovered: a motion runs again, to its end
+    assert np.max(np.abs(session.arm.read_state().q - READY_Q)) < 2e-3
+
+
+def test_an_external_stop_brakes_through_the_safe_stop_without_a_reflex(session):
+    plan = analyse('{"steps": [{"action": "move_to", "target": "cup_2"}]}', session.feed.base).plan
+    ex = session.executor
+    hook = lambda k: ex.request_stop("e-stop test") if k == 10 else None  # noqa: E731
+    ex.on_tick.append(hook)
+    try:
+        result = session.run(plan)
+    finally:
+        ex.on_tick.remove(hook)
+    assert [f.code for f in result.faults] == [FLT521_EXTERNAL_STOP]
+    assert result.faults[0].tick - 10 <= 2
+    assert result.stop is not None and result.stop.rest_tick is not None
+    assert not result.stop_violations
+    assert not session.arm.in_motion  # the motion was closed with motion_finished, no reflex
+    session.arm.begin_motion()  # and the robot takes the next one at once
+    session.arm.end_motion()
