@@ -39,6 +39,10 @@ class RobotState:
     #: The position the robot was last commanded (rad; libfranka's ``q_d``), where the robot reports it: a run
     #: starts its command stream there, so the first command continues the last one without a jump.
     q_commanded: np.ndarray | None = None
+    #: The robot's commanded velocity (rad/s) and acceleration (rad/s^2), libfranka's ``dq_d`` and ``ddq_d``:
+    #: after a cycle the loop missed, what the robot extrapolated (see ``Controller.catch_up``).
+    dq_commanded: np.ndarray | None = None
+    ddq_commanded: np.ndarray | None = None
 
 
 @dataclass(frozen=True)

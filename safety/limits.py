@@ -90,7 +90,7 @@ class VelocityEnvelope:
 
     with ``offset`` (rad/s) and ``decel`` (rad/s^2) per joint. A joint moving at the bound toward its limit
     can stop at ``decel`` before it; the bound reaches 0 at ``offset^2 / (2 decel)`` rad from the limit
-    (7.5 mm-rad on joint 1, 3.6-7.7 mm-rad on the others). franka-sim takes the same form with its URDF's
+    (3.6 mrad on joints 5 and 7 to 11.3 mrad on joint 4). franka-sim takes the same form with its URDF's
     ranges; with the datasheet's tighter ranges here the bound is never wider than the enforced one.
     """
 

@@ -199,8 +199,8 @@ def _run_franka(args: argparse.Namespace, text: str, host: str, cfg: Any) -> int
     unit_end = measure_unit_us()
     unit_us = (unit + unit_end) / 2 if unit is not None and unit_end is not None else None
     m = run_result.metrics
-    metrics: dict[str, Any] = {k: m[k] for k in ("duration_s", "tracking_rms_mm", "tracking_max_mm",
-                                                 "missed_deadlines", "min_distance_m")}
+    # no TCP probe on a real arm: tracking comes from the robot's q and q_d (franka_metrics)
+    metrics: dict[str, Any] = {k: m[k] for k in ("duration_s", "missed_deadlines", "min_distance_m")}
     metrics["missed_deadlines"] = int(metrics["missed_deadlines"])
     metrics.update(franka_metrics(log, unit_us))
     metrics["reflexes"] = sum(f.code == "FLT526" for f in run_result.faults)

@@ -140,3 +140,19 @@ class Controller:
             or check_min_distance(k, d_min, cfg.min_distance)
         )
         return TickOutput(cmd, ref, tcp, d_min, fault)
+
+    def catch_up(self, cycles: int, robot_command: JointCommandState) -> None:
+        """Continue from the robot's reference after ``cycles`` robot cycles that got no command of ours.
+
+        A robot that paces the loop (libfranka) extrapolates a lost motion-generator command with the
+        acceleration held: ``q_d``, ``dq_d``, ``ddq_d`` in its next state are where its reference now is,
+        ``cycles`` periods after our last command. Continuing from our own last command instead would
+        repeat a waypoint the robot has passed (a velocity step of ``dq`` within one period: the
+        ``joint_motion_generator_velocity_discontinuity`` reflex). So the jerk filter and the joint
+        monitor restart from the robot's commanded state, and the Cartesian reference advances by
+        ``cycles`` periods, so that time on both sides agrees again.
+        """
+        for _ in range(cycles):
+            self.reference.step()
+        self.filter.reset(robot_command.q, robot_command.dq, robot_command.ddq)
+        self.monitor.seed(robot_command.dq, robot_command.ddq)

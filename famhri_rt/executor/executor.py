@@ -376,9 +376,14 @@ class Executor:
         self.rec.lateness.append(late)
         t1 = now()
         meas = self.measured = self.robot.read_state()
+        missed = int(round(late / cfg.dt)) if self.robot_paced else 0
+        if missed and out.fault is None and meas.dq_commanded is not None:  # the robot extrapolated our command
+            self.ctrl.catch_up(missed, JointCommandState(meas.q_commanded, meas.dq_commanded, meas.ddq_commanded))
         measured_fault = None
         if out.fault is None:  # the measured state against what was commanded (counted in the tick's compute time)
-            measured_fault = (self.tracking.check(k, out.command.q, meas.q)
+            # the robot's own reference where it reports one: after a lost cycle it is not our last command
+            q_ref = meas.q_commanded if meas.q_commanded is not None else out.command.q
+            measured_fault = (self.tracking.check(k, q_ref, meas.q)
                               or self.stale.check(k, meas.q, out.command.dq, meas.t)
                               or (self.lost.check_width(k, meas.gripper_width) if self.lost is not None else None))
         compute += now() - t1

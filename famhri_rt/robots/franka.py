@@ -53,16 +53,19 @@ class FrankaUnavailable(RuntimeError):
 
 @dataclass
 class TickLog:
-    """Per active cycle: compute (s, ``readOnce`` return to ``writeOnce`` call), ``Duration`` (s), success rate."""
+    """Per active cycle: compute (s, ``readOnce`` return to ``writeOnce`` call), ``Duration`` (s), success rate,
+    and the state's measured ``q`` and commanded ``q_d`` (rad; for the tracking figure, computed after the run)."""
 
     compute: list[float] = field(default_factory=list)
     period: list[float] = field(default_factory=list)
     success_rate: list[float] = field(default_factory=list)
     motion_cycle: list[int] = field(default_factory=list)  # the cycle's index within its motion (0 = first)
+    q: list[np.ndarray] = field(default_factory=list)
+    q_d: list[np.ndarray] = field(default_factory=list)
 
     def clear(self) -> None:
         """Forget every cycle."""
-        for xs in (self.compute, self.period, self.success_rate, self.motion_cycle):
+        for xs in (self.compute, self.period, self.success_rate, self.motion_cycle, self.q, self.q_d):
             xs.clear()
 
 
@@ -144,7 +147,7 @@ class FrankaArm:
                 self._stall = 0.0
             state, duration = ctrl.readOnce()
         except self._aborts as exc:
-            self._ctrl = None
+            self._ctrl = ctrl = None  # released (see begin_motion), so the next motion can take the lock
             self._state = self._convert(self._read_idle(quiet=True))
             raise RobotAborted(type(exc).__name__, str(exc)) from exc
         self._t_read = time.perf_counter()
@@ -155,7 +158,9 @@ class FrankaArm:
         log.success_rate.append(float(state.control_command_success_rate))
         self._cycle += 1
         log.motion_cycle.append(self._cycle)
-        self._state = self._convert(state)
+        self._state = st = self._convert(state)
+        log.q.append(st.q)
+        log.q_d.append(st.q_commanded)
 
     def stall_after_write(self, seconds: float) -> None:
         """Fault injection: sleep ``seconds`` between the next ``writeOnce`` and its ``readOnce``."""
@@ -172,6 +177,7 @@ class FrankaArm:
             ctrl = self.robot.start_joint_position_control(plf.ControllerMode.JointImpedance)
             state, duration = ctrl.readOnce()
         except self._aborts as exc:
+            ctrl = None  # noqa: F841 - the traceback keeps this frame: an ActiveControl kept alive holds libfranka's control lock
             raise RobotAborted(type(exc).__name__, str(exc)) from exc
         self._t_read, self._cycle = time.perf_counter(), 0
         self._ctrl, self.period_s = ctrl, duration.to_sec()
@@ -190,6 +196,7 @@ class FrankaArm:
             last.motion_finished = True
             ctrl.writeOnce(last)
         except self._aborts as exc:
+            ctrl = None  # noqa: F841 - released (see begin_motion)
             raise RobotAborted(type(exc).__name__, str(exc)) from exc
         self._state = self._convert(self._read_idle())
 
@@ -233,4 +240,6 @@ class FrankaArm:
         width = self.gripper.width if self.gripper is not None else GRIPPER_MAX_WIDTH
         return RobotState(t=state.time.to_sec(), q=np.asarray(state.q, dtype=float), dq=np.asarray(state.dq, dtype=float),
                           gripper_width=width, tau=np.asarray(state.tau_J, dtype=float),
-                          q_commanded=np.asarray(state.q_d, dtype=float))
+                          q_commanded=np.asarray(state.q_d, dtype=float),
+                          dq_commanded=np.asarray(state.dq_d, dtype=float),
+                          ddq_commanded=np.asarray(state.ddq_d, dtype=float))

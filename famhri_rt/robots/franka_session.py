@@ -10,14 +10,17 @@ calling thread, which must be the thread that runs the loop.
 :func:`franka_metrics` turns the backend's per-cycle log into the figures every Franka path reports:
 ``success_rate_min`` (libfranka's ``control_command_success_rate``, from the 100th cycle of each motion),
 ``missed_states`` (sum over cycles of ``Duration`` in ms less 1: states the robot sent that we never read),
-and our compute per cycle from ``readOnce`` returning to ``writeOnce`` being called (``tick_p50_us``,
-``tick_p99_us``, ``tick_max_us``), in ``pink.solve_ik`` units too where a unit was measured.
+our compute per cycle from ``readOnce`` returning to ``writeOnce`` being called (``tick_p50_us``,
+``tick_p99_us``, ``tick_max_us``), in ``pink.solve_ik`` units too where a unit was measured, and
+``tracking_max_mm`` (:func:`tracking_max_mm`).
 """
 
 from __future__ import annotations
 
 import gc
 import multiprocessing as mp
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -40,6 +43,20 @@ from .scene_feed import SceneFileFeed
 WARM_CYCLES = 100
 
 
+@contextmanager
+def collector_off() -> Iterator[None]:
+    """Python's cyclic collector off for a motion: a full collection stops the interpreter for milliseconds
+    (lost cycles, then a reflex). What exists at the start is frozen out of it, as in the daemon's loop."""
+    gc.collect()
+    gc.freeze()
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
+        gc.unfreeze()
+
+
 @dataclass
 class FrankaSession:
     """The parts of a session (see the module docstring); :meth:`close` ends the processes."""
@@ -51,16 +68,9 @@ class FrankaSession:
     ready_move_s: float = 0.0
 
     def run(self, plan: Plan) -> ExecutionResult:
-        """Execute a verified plan, with Python's cyclic collector off (a full collection stops the interpreter
-        for milliseconds: lost cycles); what exists at the start is frozen out of it, as in the daemon's loop."""
-        gc.collect()
-        gc.freeze()
-        gc.disable()
-        try:
+        """Execute a verified plan with the cyclic collector held off (:func:`collector_off`)."""
+        with collector_off():
             return self.executor.run(plan)
-        finally:
-            gc.enable()
-            gc.unfreeze()
 
     def close(self) -> None:
         """Stop the job process and the gripper process; drop the connection."""
@@ -92,7 +102,8 @@ def open_session(host: str, scene: Scene, arm_model: ArmModel = FR3_ARM, realtim
         start = st.q_commanded if st.q_commanded is not None else st.q
         if float(np.max(np.abs(start - READY_Q))) > 1e-3:
             move = plan_joint_move(start, READY_Q, arm_model)
-            run_joint_move(arm, move)
+            with collector_off():
+                run_joint_move(arm, move)
             ready_s = move.duration
     feed = SceneFileFeed(scene, arm)
     cfg = config or ExecutorConfig(paced=True, cpu_time=True, arm=arm_model)
@@ -125,6 +136,21 @@ def _pin_loop_thread(others: tuple[int | None, ...] = ()) -> int | None:
         return None
 
 
+def tracking_max_mm(log: TickLog) -> float | None:
+    """max over motion cycles of |FK(q) - FK(q_d)| at the TCP (mm): the measured arm against the robot's own
+    commanded position, in the Panda chain the FR3 shares; computed after the run, never inside a tick."""
+    if not log.q:
+        return None
+    from famhri_rt.kinematics.panda import PandaKinematics
+
+    kin = PandaKinematics()
+    worst = 0.0
+    for q, q_d in zip(log.q, log.q_d):
+        p = kin.tcp_pose(q).translation.copy()
+        worst = max(worst, float(np.linalg.norm(p - kin.tcp_pose(q_d).translation)))
+    return worst * 1e3
+
+
 def franka_metrics(log: TickLog, unit_us: float | None = None) -> dict[str, Any]:
     """The Franka figures of a cycle log (see the module docstring); ``None`` where there were no cycles."""
     compute = np.asarray(log.compute) * 1e6
@@ -139,6 +165,7 @@ def franka_metrics(log: TickLog, unit_us: float | None = None) -> dict[str, Any]
         "tick_p99_us": float(np.percentile(compute, 99)) if len(compute) else None,
         "tick_max_us": float(compute.max()) if len(compute) else None,
         "unit_us": unit_us,
+        "tracking_max_mm": tracking_max_mm(log),
     }
     for key in ("p50", "p99"):
         v = out[f"tick_{key}_us"]

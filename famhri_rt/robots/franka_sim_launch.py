@@ -3,7 +3,12 @@
 Run as a script by franka-sim's venv python (it imports only the standard
 library and ``franka_sim``)::
 
-    python franka_sim_launch.py --status STATUS.json -- [run_server flags]
+    python franka_sim_launch.py --status STATUS.json [--nice N] -- [run_server flags]
+
+``--nice N`` sets the server's niceness before its threads start. A real FR3's
+control box is a machine of its own; on a shared host the test robot runs at
+-10 (:data:`~famhri_rt.robots.franka_sim_process.SERVER_NICE`), so the job and
+gripper processes that share its CPU do not slow its 1 kHz publish.
 
 franka-sim keeps no running total of lost commands. What it reports is
 ``control_command_success_rate`` (the share of the last 100 cycles answered in
@@ -105,8 +110,15 @@ def main(argv: list[str] | None = None) -> int:
     """Parse ``--status FILE -- FLAGS``, install the counter, run franka-sim's server."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--status", type=Path, required=True)
+    parser.add_argument("--nice", type=int, default=0,
+                        help="scheduling niceness for the whole server (negative: ahead of the host's other work)")
     parser.add_argument("server_args", nargs=argparse.REMAINDER)
     args = parser.parse_args(argv)
+    if args.nice:
+        try:  # before any thread exists, so every thread of the server inherits it
+            os.setpriority(os.PRIO_PROCESS, 0, args.nice)
+        except OSError as exc:
+            print(f"note: cannot set niceness {args.nice} ({exc}); running at the default", file=sys.stderr)
     server_args = [a for a in args.server_args if a != "--"]
     if "--gripper-physics" in server_args:
         print("error: --gripper-physics downloads a hand model; not allowed here", file=sys.stderr)

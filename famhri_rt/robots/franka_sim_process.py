@@ -46,6 +46,8 @@ INSTALL_LINE = (f"bash scripts/install.sh   (or: python3 -m venv {DEFAULT_VENV} 
                 f"{DEFAULT_VENV}/bin/pip install franka-sim=={FRANKA_SIM_VERSION})")
 #: The two flags that make franka-sim abort as a real FR3 does.
 ENFORCEMENT_FLAGS = ("--enforce-comm-constraints", "--enforce-motion-limits")
+#: Niceness of the server (see franka_sim_launch): the robot's cycle goes before the host's other work.
+SERVER_NICE = -10
 #: Log lines that mean the arm server (and the gripper server) accept clients.
 READY_LINE = "Server ready for new client connection"
 GRIPPER_READY_LINE = "Gripper server listening"
@@ -146,7 +148,8 @@ class FrankaSimServer:
     def command(self) -> list[str]:
         """The child's argv (the launcher, then franka-sim's own flags)."""
         assert self.status_path is not None
-        argv = [str(venv_python()), str(_LAUNCHER), "--status", str(self.status_path), "--", *ENFORCEMENT_FLAGS]
+        argv = [str(venv_python()), str(_LAUNCHER), "--status", str(self.status_path),
+                f"--nice={SERVER_NICE}", "--", *ENFORCEMENT_FLAGS]
         if self.gripper_object_width is not None:
             argv += ["--gripper-object-width", f"{self.gripper_object_width:g}"]
         return argv

@@ -14,6 +14,8 @@ from famhri_rt.dsl.scene_io import load_scene
 from famhri_rt.executor.config import ExecutorConfig
 from famhri_rt.robot import READY_Q, RobotAborted
 from famhri_rt.robots.franka_sim_process import FrankaSimServer, availability, cpus_off_loop
+from famhri_rt.motion.brake import brake_time_bound
+from famhri_rt.robots.franka_session import franka_metrics
 from famhri_rt.robots.joint_move import JointMoveRefused, plan_joint_move, run_joint_move
 from famhri_rt.safety.faults import FLT521_EXTERNAL_STOP, FLT526_ROBOT_REFLEX
 from famhri_rt.safety.limits import FR3_ARM, PANDA_ARM
@@ -43,7 +45,8 @@ def test_the_session_starts_at_the_ready_pose_after_a_verified_move(session):
     st = session.arm.read_state()
     assert session.ready_move_s > 0.5  # franka-sim starts elsewhere: a real move was made
     assert np.max(np.abs(st.q - READY_Q)) < 2e-3
-    assert np.max(np.abs(st.q_commanded - READY_Q)) < 1e-9
+    # after the motion franka-sim holds where the arm is (libfranka's q_d): the next plan starts from there
+    assert np.max(np.abs(st.q_commanded - st.q)) < 2e-3
     assert not session.arm.in_motion  # between plans nothing is commanded
 
 
@@ -58,7 +61,7 @@ def test_a_move_that_the_panda_allows_but_the_fr3_does_not_is_refused_before_it_
 def test_a_stall_after_write_ends_in_the_communication_reflex_as_flt526_then_recovery(session):
     plan = analyse('{"steps": [{"action": "move_to", "target": "cup_2"}]}', session.feed.base).plan
     ex = session.executor
-    ex.inject.stall_ticks = {20: 0.03}  # during the first compile: the arm holds still, then nothing arrives
+    ex.inject.stall_ticks = {400: 0.03}  # mid-motion: 30 ms without a command after writeOnce
     try:
         result = session.run(plan)
     finally:
@@ -68,7 +71,7 @@ def test_a_stall_after_write_ends_in_the_communication_reflex_as_flt526_then_rec
     assert "communication_constraints_violation" in result.faults[0].detail
     assert result.stop is not None and result.stop.rest_tick is not None  # the passive stop saw the arm at rest
     assert not session.arm.in_motion
-    with pytest.raises(RobotAborted):  # the robot takes no motion before recovery
+    with pytest.raises(RobotAborted, match="Reflex"):  # the robot takes no motion before recovery
         session.arm.begin_motion()
     session.arm.recover()
     st = session.arm.read_state()
@@ -77,18 +80,37 @@ def test_a_stall_after_write_ends_in_the_communication_reflex_as_flt526_then_rec
     assert np.max(np.abs(session.arm.read_state().q - READY_Q)) < 2e-3
 
 
-def test_an_external_stop_brakes_through_the_safe_stop_without_a_reflex(session):
-    plan = analyse('{"steps": [{"action": "move_to", "target": "cup_2"}]}', session.feed.base).plan
+def test_a_verified_plan_runs_to_its_end_through_libfranka_with_no_reflex(session):
+    text = open(os.path.join(ROOT, "examples", "plans", "put_on_plate.json")).read()
+    plan = analyse(text, session.feed.base).plan
+    session.arm.ticks.clear()
+    result = session.run(plan)
+    assert result.completed and not result.faults, [f.to_json() for f in result.faults]
+    m = franka_metrics(session.arm.ticks)
+    assert m["cycles"] > 2000 and m["tracking_max_mm"] is not None and m["tracking_max_mm"] < 20.0
+    assert session.arm.read_state().gripper_width > 0.07  # the last step opened the hand (franka-sim's 5 cm object)
+
+
+def test_an_external_stop_at_speed_brakes_within_the_fr3_bound_without_a_reflex(session):
+    plan = analyse('{"steps": [{"action": "move_to", "target": "plate_2"}]}', session.feed.base).plan
     ex = session.executor
-    hook = lambda k: ex.request_stop("e-stop test") if k == 10 else None  # noqa: E731
-    ex.on_tick.append(hook)
+    peak: dict[str, int] = {}
+
+    def stop_when_fast(k: int) -> None:  # the request at the first tick above a tenth of a joint's speed limit
+        if "tick" not in peak and float(np.max(np.abs(ex.commanded.dq) / FR3_ARM.joints.dq_max)) > 0.1:
+            peak["tick"] = k
+            ex.request_stop("e-stop test")
+
+    ex.on_tick.append(stop_when_fast)
     try:
         result = session.run(plan)
     finally:
-        ex.on_tick.remove(hook)
+        ex.on_tick.remove(stop_when_fast)
+    assert "tick" in peak, "the move never got fast"
     assert [f.code for f in result.faults] == [FLT521_EXTERNAL_STOP]
-    assert result.faults[0].tick - 10 <= 2
+    assert result.faults[0].tick - peak["tick"] <= 2
     assert result.stop is not None and result.stop.rest_tick is not None
+    assert (result.stop.rest_tick - result.faults[0].tick) * 1e-3 <= brake_time_bound(FR3_ARM.joints)
     assert not result.stop_violations
     assert not session.arm.in_motion  # the motion was closed with motion_finished, no reflex
     session.arm.begin_motion()  # and the robot takes the next one at once
