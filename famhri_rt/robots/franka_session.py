@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import gc
 import multiprocessing as mp
+import os
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -41,6 +42,31 @@ from .scene_feed import SceneFileFeed
 
 #: Cycles of each motion before libfranka's success rate counts (its window fills over the first 100).
 WARM_CYCLES = 100
+
+
+@dataclass(frozen=True)
+class ThreadScheduling:
+    """A thread's scheduling policy, priority and CPU set (``os.sched_*`` of the calling thread)."""
+
+    policy: int
+    priority: int
+    cpus: frozenset[int]
+
+    @classmethod
+    def of_caller(cls) -> ThreadScheduling | None:
+        """The calling thread's, or None where the calls do not exist."""
+        try:
+            return cls(os.sched_getscheduler(0), os.sched_getparam(0).sched_priority, frozenset(os.sched_getaffinity(0)))
+        except (OSError, AttributeError):
+            return None
+
+    def restore(self) -> None:
+        """Give the calling thread this scheduling again (best effort)."""
+        try:
+            os.sched_setscheduler(0, self.policy, os.sched_param(self.priority))
+            os.sched_setaffinity(0, self.cpus)
+        except (OSError, AttributeError):
+            pass
 
 
 @contextmanager
@@ -66,6 +92,9 @@ class FrankaSession:
     executor: Executor
     jobs: Any
     ready_move_s: float = 0.0
+    jobs_conn: Any = None
+    #: The calling thread's scheduling before the session (policy, priority, CPUs), restored by :meth:`close`.
+    caller: ThreadScheduling | None = None
 
     def run(self, plan: Plan) -> ExecutionResult:
         """Execute a verified plan with the cyclic collector held off (:func:`collector_off`)."""
@@ -75,12 +104,15 @@ class FrankaSession:
     def close(self) -> None:
         """Stop the job process and the gripper process; drop the connection."""
         try:
-            self._jobs_conn.send(None)
-        except (AttributeError, OSError):
+            if self.jobs_conn is not None:
+                self.jobs_conn.send(None)
+        except OSError:
             pass
         self.jobs.terminate()
         self.jobs.join(2.0)
         self.arm.close()
+        if self.caller is not None:  # libfranka left this thread at SCHED_FIFO 99, pinned: give it back
+            self.caller.restore()
 
 
 def open_session(host: str, scene: Scene, arm_model: ArmModel = FR3_ARM, realtime: str = "ignore",
@@ -88,31 +120,42 @@ def open_session(host: str, scene: Scene, arm_model: ArmModel = FR3_ARM, realtim
     """Connect to the FR3 at ``host``, start the job and gripper processes, move to the ready pose."""
     from famhri_rt.daemon import loop_process
 
+    caller = ThreadScheduling.of_caller()
     ctx = mp.get_context("spawn")
     jobs_loop, jobs_worker = ctx.Pipe()
     jobs = ctx.Process(target=loop_process.jobs_main, args=(jobs_worker, None, arm_model.name), name="famhri-jobs",
                        daemon=True)
     jobs.start()
-    gripper = FrankaGripper(host)
-    _pin_loop_thread(others=(jobs.pid, gripper.process.pid))
-    arm = FrankaArm(host, realtime, gripper)
-    ready_s = 0.0
-    if go_ready:
-        st = arm.read_state()
-        start = st.q_commanded if st.q_commanded is not None else st.q
-        if float(np.max(np.abs(start - READY_Q))) > 1e-3:
-            move = plan_joint_move(start, READY_Q, arm_model)
-            with collector_off():
-                run_joint_move(arm, move)
-            ready_s = move.duration
-    feed = SceneFileFeed(scene, arm)
-    cfg = config or ExecutorConfig(paced=True, cpu_time=True, arm=arm_model)
-    executor = Executor(arm, feed, None, None, cfg)
-    executor.offload = PipeOffload(jobs_loop)
-    feed.executor = executor
-    executor.warm_up()
-    session = FrankaSession(arm, feed, executor, jobs, ready_s)
-    session._jobs_conn = jobs_loop  # type: ignore[attr-defined]
+    gripper = arm = None
+    try:
+        gripper = FrankaGripper(host)
+        _pin_loop_thread(others=(jobs.pid, gripper.process.pid))
+        arm = FrankaArm(host, realtime, gripper)
+        ready_s = 0.0
+        if go_ready:
+            st = arm.read_state()
+            start = st.q_commanded if st.q_commanded is not None else st.q
+            if float(np.max(np.abs(start - READY_Q))) > 1e-3:
+                move = plan_joint_move(start, READY_Q, arm_model)
+                with collector_off():
+                    run_joint_move(arm, move)
+                ready_s = move.duration
+        feed = SceneFileFeed(scene, arm)
+        cfg = config or ExecutorConfig(paced=True, cpu_time=True, arm=arm_model)
+        executor = Executor(arm, feed, None, None, cfg)
+        executor.offload = PipeOffload(jobs_loop)
+        feed.executor = executor
+        executor.warm_up()
+    except BaseException:  # nothing is left behind: the processes, the connection, this thread's scheduling
+        jobs.terminate()
+        if arm is not None:
+            arm.close()
+        elif gripper is not None:
+            gripper.close()
+        if caller is not None:
+            caller.restore()
+        raise
+    session = FrankaSession(arm, feed, executor, jobs, ready_s, jobs_conn=jobs_loop, caller=caller)
     arm.ticks.clear()
     return session
 
@@ -121,8 +164,6 @@ def _pin_loop_thread(others: tuple[int | None, ...] = ()) -> int | None:
     """Pin the calling (loop) thread to the last CPU, as the daemon's loop does, and the processes ``others``
     (pids: the job and gripper processes) to the rest, where franka-sim also runs
     (:func:`~.franka_sim_process.cpus_off_loop`). Returns the loop's CPU (None on one CPU)."""
-    import os
-
     try:
         cpus = sorted(os.sched_getaffinity(0))
         if len(cpus) < 2:

@@ -3,12 +3,14 @@
 Run as a script by franka-sim's venv python (it imports only the standard
 library and ``franka_sim``)::
 
-    python franka_sim_launch.py --status STATUS.json [--nice N] -- [run_server flags]
+    python franka_sim_launch.py --status STATUS.json [--rt-priority P] [--nice N] -- [run_server flags]
 
-``--nice N`` sets the server's niceness before its threads start. A real FR3's
-control box is a machine of its own; on a shared host the test robot runs at
--10 (:data:`~famhri_rt.robots.franka_sim_process.SERVER_NICE`), so the job and
-gripper processes that share its CPU do not slow its 1 kHz publish.
+``--rt-priority P`` puts the whole server under ``SCHED_FIFO`` P before its
+threads start (``--nice N`` where that is refused). A real FR3's control box is
+a real-time machine of its own; on a shared host the test robot runs at
+FIFO 40 (:data:`~famhri_rt.robots.franka_sim_process.SERVER_RT_PRIORITY`,
+below libfranka's 99 on the loop's own CPU), so the job and gripper processes
+that share its CPU cannot delay its cycle.
 
 franka-sim keeps no running total of lost commands. What it reports is
 ``control_command_success_rate`` (the share of the last 100 cycles answered in
@@ -102,6 +104,21 @@ def _status_loop(path: Path, counter: LostCommandCounter) -> None:
         time.sleep(STATUS_PERIOD_S)
 
 
+def _schedule(rt_priority: int, nice: int) -> None:
+    """The server's scheduling, set before any of its threads exists so that every thread inherits it."""
+    if rt_priority:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(rt_priority))
+            return
+        except (OSError, AttributeError) as exc:
+            print(f"note: no SCHED_FIFO {rt_priority} ({exc}); niceness {nice} instead", file=sys.stderr)
+    if nice:
+        try:
+            os.setpriority(os.PRIO_PROCESS, 0, nice)
+        except OSError as exc:
+            print(f"note: cannot set niceness {nice} ({exc}); running at the default", file=sys.stderr)
+
+
 def _sigterm(_signum: int, _frame: object) -> None:
     raise KeyboardInterrupt
 
@@ -110,15 +127,12 @@ def main(argv: list[str] | None = None) -> int:
     """Parse ``--status FILE -- FLAGS``, install the counter, run franka-sim's server."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--status", type=Path, required=True)
-    parser.add_argument("--nice", type=int, default=0,
-                        help="scheduling niceness for the whole server (negative: ahead of the host's other work)")
+    parser.add_argument("--rt-priority", type=int, default=0,
+                        help="SCHED_FIFO priority for the whole server (0: ordinary scheduling)")
+    parser.add_argument("--nice", type=int, default=0, help="niceness where the real-time class is refused")
     parser.add_argument("server_args", nargs=argparse.REMAINDER)
     args = parser.parse_args(argv)
-    if args.nice:
-        try:  # before any thread exists, so every thread of the server inherits it
-            os.setpriority(os.PRIO_PROCESS, 0, args.nice)
-        except OSError as exc:
-            print(f"note: cannot set niceness {args.nice} ({exc}); running at the default", file=sys.stderr)
+    _schedule(args.rt_priority, args.nice)
     server_args = [a for a in args.server_args if a != "--"]
     if "--gripper-physics" in server_args:
         print("error: --gripper-physics downloads a hand model; not allowed here", file=sys.stderr)

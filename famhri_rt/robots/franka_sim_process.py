@@ -46,7 +46,11 @@ INSTALL_LINE = (f"bash scripts/install.sh   (or: python3 -m venv {DEFAULT_VENV} 
                 f"{DEFAULT_VENV}/bin/pip install franka-sim=={FRANKA_SIM_VERSION})")
 #: The two flags that make franka-sim abort as a real FR3 does.
 ENFORCEMENT_FLAGS = ("--enforce-comm-constraints", "--enforce-motion-limits")
-#: Niceness of the server (see franka_sim_launch): the robot's cycle goes before the host's other work.
+#: The server's scheduling (see franka_sim_launch): the robot's cycle goes before the host's other work.
+#: Under ordinary scheduling, sharing its CPU, it published 670-950 states/s and its servo lagged ``q_d``
+#: by up to 11.5 mrad on joint 6 (put_on_plate, FLT522); under SCHED_FIFO 40, 990/s and at most 2.6 mrad.
+SERVER_RT_PRIORITY = 40
+#: Its niceness where the real-time class is refused.
 SERVER_NICE = -10
 #: Log lines that mean the arm server (and the gripper server) accept clients.
 READY_LINE = "Server ready for new client connection"
@@ -149,7 +153,7 @@ class FrankaSimServer:
         """The child's argv (the launcher, then franka-sim's own flags)."""
         assert self.status_path is not None
         argv = [str(venv_python()), str(_LAUNCHER), "--status", str(self.status_path),
-                f"--nice={SERVER_NICE}", "--", *ENFORCEMENT_FLAGS]
+                f"--rt-priority={SERVER_RT_PRIORITY}", f"--nice={SERVER_NICE}", "--", *ENFORCEMENT_FLAGS]
         if self.gripper_object_width is not None:
             argv += ["--gripper-object-width", f"{self.gripper_object_width:g}"]
         return argv

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import ruckig
 
-from famhri_rt.robot import JointCommand, MotionLifecycle, RobotBackend
+from famhri_rt.robot import JointCommand, MotionLifecycle, RobotBackend, RobotPaced
 from famhri_rt.safety.limits import ArmModel
 from famhri_rt.safety.monitors import JointMonitor
 
@@ -76,12 +76,19 @@ def plan_joint_move(q_start: np.ndarray, q_goal: np.ndarray, arm: ArmModel, dt: 
 
 
 def run_joint_move(robot: RobotBackend, move: JointMove) -> None:
-    """Stream ``move`` to ``robot``, one sample per ``step``; opens and closes the motion where it has one."""
+    """Stream ``move`` to ``robot``, one sample per ``step`` (per robot cycle on a robot that paces the loop);
+    opens and closes the motion where it has one."""
     lifecycle = isinstance(robot, MotionLifecycle)
+    paced = isinstance(robot, RobotPaced)
     if lifecycle:
         robot.begin_motion()
-    for q, dq in zip(move.q, move.dq):
-        robot.write_command(JointCommand(q, dq))
+    k, last = 0, len(move.q) - 1
+    while True:
+        robot.write_command(JointCommand(move.q[k], move.dq[k]))
         robot.step()
+        if k == last:  # the goal at rest is always the last command
+            break
+        # the robot's clock: after cycles it extrapolated (Duration > 1 period), go on at the sample of now
+        k = min(last, k + (max(1, int(round(robot.period_s / move.dt))) if paced else 1))
     if lifecycle:
         robot.end_motion()

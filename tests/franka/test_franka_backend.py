@@ -5,6 +5,7 @@ passive stop after it, recovery, and an external stop through the safe stop, wit
 from __future__ import annotations
 
 import os
+import time
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from famhri_rt.robots.franka_session import franka_metrics
 from famhri_rt.robots.joint_move import JointMoveRefused, plan_joint_move, run_joint_move
 from famhri_rt.safety.faults import FLT521_EXTERNAL_STOP, FLT526_ROBOT_REFLEX
 from famhri_rt.safety.limits import FR3_ARM, PANDA_ARM
+from famhri_rt.skills.reachability import ReachabilityCheck
 
 pytest.importorskip("pylibfranka")
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -58,6 +60,56 @@ def test_a_move_that_the_panda_allows_but_the_fr3_does_not_is_refused_before_it_
         plan_joint_move(READY_Q, q, FR3_ARM)
 
 
+def _shelf_scene(base):
+    """``base`` with cup_2 on a shelf 0.7 m up beside the base: the Panda reaches it top-down with joint 6 at
+    0.49 rad, inside its range (-0.0175) and below the FR3's (0.5445)."""
+    data = base.model_dump(mode="json")
+    data["workspace"] = {"min": [0.0, -0.6, 0.0], "max": [0.9, 0.6, 1.2]}
+    for o in data["objects"]:
+        if o["id"] == "cup_2":
+            o["position"] = [0.05, 0.2, 0.7]
+    return type(base).model_validate(data)
+
+
+def test_a_move_past_the_fr3_joint6_range_is_refused_by_the_verifier_and_stopped_before_libfranka(session):
+    cfg = session.executor.cfg
+    scene = _shelf_scene(session.feed.base)
+    text = '{"steps": [{"action": "move_to", "target": "cup_2"}]}'
+    panda = ReachabilityCheck(cfg.skills, arm=PANDA_ARM)
+    allowed = analyse(text, scene, extra_checks=[panda])
+    assert allowed.ok and min(float(s.q[5]) for s in panda.solutions) < FR3_ARM.joints.q_min[5]
+    refused = analyse(text, scene, extra_checks=[ReachabilityCheck(cfg.skills, arm=FR3_ARM)])
+    assert not refused.ok and "FAM401" in {d.code for d in refused.diagnostics}
+    # the Panda-verified plan forced onto the FR3: our own checks stop it, and libfranka never sees a command
+    # past the range (no reflex; every measured and commanded joint 6 stays inside the FR3's)
+    base = session.feed.base
+    session.feed.reset(scene)
+    session.arm.ticks.clear()
+    try:
+        result = session.run(allowed.plan)
+    finally:
+        session.feed.reset(base)
+    assert not result.completed and result.faults
+    assert FLT526_ROBOT_REFLEX not in {f.code for f in result.faults}
+    if session.arm.ticks.q_d:
+        assert min(float(q[5]) for q in session.arm.ticks.q_d) >= FR3_ARM.joints.q_min[5]
+
+
+def test_a_rotate_near_the_joint7_limit_runs_without_a_reflex_and_one_past_it_is_refused(session):
+    """The FR3's joint 7 range (+-3.0159) is wider than the Panda's (+-2.8973), so no rotate the Panda allows
+    leaves it; near the limit the FR3's position-dependent speed bound is what applies."""
+    cfg = session.executor.cfg
+    near = '{"steps": [{"action": "move_to", "target": "fruit_1"}, {"Rotate": [[-120]]}]}'
+    past = '{"steps": [{"action": "move_to", "target": "fruit_1"}, {"Rotate": [[-130]]}]}'
+    check = ReachabilityCheck(cfg.skills, arm=FR3_ARM)
+    ok = analyse(near, session.feed.base, extra_checks=[check])
+    assert ok.ok and max(float(s.q[6]) for s in check.solutions) > 2.8
+    assert not analyse(past, session.feed.base, extra_checks=[ReachabilityCheck(cfg.skills, arm=FR3_ARM)]).ok
+    session.feed.reset()
+    result = session.run(ok.plan)
+    assert result.completed and not result.faults, [f.to_json() for f in result.faults]
+
+
 def test_a_stall_after_write_ends_in_the_communication_reflex_as_flt526_then_recovery(session):
     plan = analyse('{"steps": [{"action": "move_to", "target": "cup_2"}]}', session.feed.base).plan
     ex = session.executor
@@ -83,12 +135,16 @@ def test_a_stall_after_write_ends_in_the_communication_reflex_as_flt526_then_rec
 def test_a_verified_plan_runs_to_its_end_through_libfranka_with_no_reflex(session):
     text = open(os.path.join(ROOT, "examples", "plans", "put_on_plate.json")).read()
     plan = analyse(text, session.feed.base).plan
+    session.feed.reset()
     session.arm.ticks.clear()
     result = session.run(plan)
     assert result.completed and not result.faults, [f.to_json() for f in result.faults]
     m = franka_metrics(session.arm.ticks)
     assert m["cycles"] > 2000 and m["tracking_max_mm"] is not None and m["tracking_max_mm"] < 20.0
-    assert session.arm.read_state().gripper_width > 0.07  # the last step opened the hand (franka-sim's 5 cm object)
+    deadline = time.monotonic() + 5.0  # the last step opened the hand: the gripper process reports the width
+    while session.arm.read_state().gripper_width < 0.07 and time.monotonic() < deadline:
+        session.arm.step()
+    assert session.arm.read_state().gripper_width > 0.07
 
 
 def test_an_external_stop_at_speed_brakes_within_the_fr3_bound_without_a_reflex(session):

@@ -1,0 +1,313 @@
+"""The appendix plans on an FR3 through libfranka: franka-sim with both enforcement flags, the daemon in between.
+
+    python benchmarks/bench_franka.py [--seeds 1 2 3] [--commands put_on_plate ...] [--estops 10] [--json]
+
+For every appendix command and seed (8 x 3 by default) the MuJoCo scenario of
+the command is built for the seed and its scene exported: that is the scene
+model the Franka path runs on (``--scene``). The command's plan is split into
+*parts*, one per grasped object: franka-sim's gripper is kinematic with one
+object width set at start (the grasped object's ``horizontal_extent``), so a
+plan that grasps two different objects runs as separate motion runs with
+franka-sim restarted between them. A part that grasps nothing more than the
+part before it stays with it.
+
+Each part: franka-sim starts (``famhri_rt.robots.franka_sim_process``, off the
+loop's CPU), then ``famhri serve --robot franka:127.0.0.1 --arm fr3 --scene
+FILE`` (the daemon opens libfranka in its loop thread and makes the verified
+ready move), a poller process sends 100 ``GET /status`` per second, the part
+goes through ``POST /plans`` and is followed on ``GET /runs/ID``. Then the
+daemon's scene (``GET /scene``: where the feed left every object) becomes the
+next part's scene file, and the daemon and franka-sim stop. **Restarting
+franka-sim drops libfranka's connection, so the benchmark reconnects by
+starting a new daemon on the saved scene** (a new ``Robot`` and a new ready
+move); nothing else survives from one part to the next.
+
+Per run (command, seed): ``completed`` (every step of every part, no fault),
+``reflexes`` (FLT526), libfranka's ``success_rate_min`` (from the 100th cycle
+of each motion), ``missed_states`` (sum of Duration in ms - 1),
+``sim_lost_commands`` (franka-sim's own count), our tick from ``readOnce``
+returning to ``writeOnce`` being called (p50, p99, max, us and units),
+``tracking_max_mm`` (|FK(q) - FK(q_d)|), ``steal_s`` (CPU steal from
+``/proc/stat`` during the run) and ``reflexes_in_steal`` (reflexes in a run
+with steal, reported apart; they still count). The unit is
+``speed_unit``'s ``pink.solve_ik`` median, the mean of a measurement at the
+start and one at the end of the benchmark.
+
+``--estops N`` then makes N e-stops through ``POST /estop`` at random moments
+of ``move_to`` motions (one daemon, franka-sim with an empty hand) and reports
+for each the ticks from the request to the brake, the time to rest against
+the FR3 brake bound, stop violations and reflexes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing as mp
+import os
+import random
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from speed_unit import load_average, measure_unit_us
+
+ROOT = Path(__file__).resolve().parent.parent
+PORT = 8791
+FRANKA_KEYS = ("success_rate_min", "missed_states", "tick_p50_us", "tick_p99_us", "tick_max_us", "tracking_max_mm")
+
+
+def _http(method: str, path: str, body: Any = None, timeout: float = 10.0) -> Any:
+    data = None if body is None else json.dumps(body).encode()
+    req = urllib.request.Request(f"http://127.0.0.1:{PORT}{path}", data=data, method=method,
+                                 headers={"Content-Type": "application/json"})
+    with urllib.request.urlopen(req, timeout=timeout) as r:
+        return json.loads(r.read())
+
+
+def _poll_status(stop: Any, count: Any) -> None:
+    """The second process: 100 GET /status per second until ``stop`` is set."""
+    period, t_next = 0.01, time.perf_counter()
+    while not stop.is_set():
+        try:
+            _http("GET", "/status", timeout=2.0)
+            count.value += 1
+        except OSError:
+            pass
+        t_next += period
+        time.sleep(max(0.0, t_next - time.perf_counter()))
+
+
+def _steal_s() -> float:
+    """Total CPU steal time so far (s), from /proc/stat's cpu line."""
+    with open("/proc/stat") as f:
+        fields = f.readline().split()
+    return int(fields[8]) / os.sysconf("SC_CLK_TCK") if len(fields) > 8 else 0.0
+
+
+def parts_of(steps: list[dict[str, Any]], plan: Any) -> list[tuple[list[dict[str, Any]], str | None]]:
+    """Split the plan's JSON steps into runs with one grasped object each: ``[(steps, object id or None)]``.
+
+    ``plan`` is the analysed, pixel-bound plan (its steps in the order of ``steps``); a new part starts at a
+    ``Pick`` of an object other than the current part's."""
+    parts: list[tuple[list[dict[str, Any]], str | None]] = [([], None)]
+    for raw, step in zip(steps, plan.steps):
+        target = getattr(step, "target", None) if type(step).__name__ == "Pick" else None
+        if isinstance(target, str) and parts[-1][1] not in (None, target):
+            parts.append(([], target))
+        elif isinstance(target, str):
+            parts[-1] = (parts[-1][0], target)
+        parts[-1][0].append(raw)
+    return parts
+
+
+class Daemon:
+    """``famhri serve --robot franka:127.0.0.1 --arm fr3 --scene FILE`` as a child process."""
+
+    def __init__(self, scene_file: Path, log: Path) -> None:
+        self.log = open(log, "wb")
+        self.proc = subprocess.Popen([sys.executable, "-m", "famhri_rt.cli", "serve", "--robot", "franka:127.0.0.1",
+                                      "--arm", "fr3", "--scene", str(scene_file), "--port", str(PORT)],
+                                     stdout=self.log, stderr=subprocess.STDOUT, cwd=ROOT)
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"the daemon exited ({self.proc.returncode}); see {log}")
+            try:
+                if _http("GET", "/status", timeout=1.0).get("state") in ("idle", "stopped"):
+                    return
+            except OSError:
+                pass
+            time.sleep(0.2)
+        raise RuntimeError(f"the daemon did not start; see {log}")
+
+    def run(self, steps: list[dict[str, Any]], estop_after_s: float | None = None) -> dict[str, Any]:
+        """POST /plans, follow GET /runs/ID to its end (an e-stop ``estop_after_s`` after it started running)."""
+        answer = _http("POST", "/plans", {"steps": steps}, timeout=60)
+        if not answer.get("verified"):
+            return {"verified": False, "diagnostics": answer.get("diagnostics")}
+        job, t_run = answer["run"], None
+        while True:
+            r = _http("GET", f"/runs/{job}")
+            if r.get("state") == "running" and t_run is None:
+                t_run = time.monotonic()
+            if estop_after_s is not None and t_run is not None and time.monotonic() - t_run >= estop_after_s:
+                _http("POST", "/estop")
+                estop_after_s = None
+            if r.get("done") or r.get("state") in ("completed", "stopped", "failed"):
+                return {"verified": True, **r}
+            time.sleep(0.02)
+
+    def close(self) -> None:
+        self.proc.send_signal(signal.SIGTERM)
+        try:
+            self.proc.wait(30)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait()
+        self.log.close()
+
+
+def run_one(command: str, seed: int, work: Path) -> dict[str, Any]:
+    """One appendix command on one seed, part by part (see the module docstring)."""
+    from famhri_rt.appendix import COMMANDS
+    from famhri_rt.dsl.analysis import analyse
+    from famhri_rt.dsl.bind import bind_pixels
+    from famhri_rt.robots.franka_sim_process import FrankaSimServer, cpus_off_loop
+    from famhri_rt.sim.executor_channels import SimChannels
+    from famhri_rt.sim.world import build_world
+
+    scenario, build = COMMANDS[command]
+    scene = SimChannels(build_world(scenario, seed)).latest()
+    steps = build(scene)
+    analysis = analyse(json.dumps(steps), scene)
+    out: dict[str, Any] = {"command": command, "seed": seed, "parts": [], "completed": False, "reflexes": 0}
+    if not analysis.ok or analysis.plan is None:
+        out["error"] = "the plan does not verify on the MuJoCo scene"
+        return out
+    scene_file = work / f"{command}-{seed}-0.json"
+    scene_file.write_text(scene.model_dump_json())
+    steal0, completed = _steal_s(), True
+    for i, (part, obj) in enumerate(parts_of(steps, bind_pixels(analysis.plan, scene))):
+        o = scene.object(obj) if obj else None
+        width = round(o.horizontal_extent, 4) if o is not None else None
+        rec: dict[str, Any] = {"steps": len(part), "object": obj, "gripper_object_width": width}
+        with FrankaSimServer(gripper_object_width=width, cpus=cpus_off_loop()) as sim:
+            daemon = Daemon(scene_file, work / f"{command}-{seed}-{i}.log")
+            stop, count = mp.Event(), mp.Value("i", 0)
+            poller = mp.Process(target=_poll_status, args=(stop, count), daemon=True)
+            poller.start()
+            try:
+                t0 = time.monotonic()
+                r = daemon.run(part)
+                rec["wall_s"] = round(time.monotonic() - t0, 2)
+                scene_file = work / f"{command}-{seed}-{i + 1}.json"
+                scene_file.write_text(json.dumps(_http("GET", "/scene")))
+            finally:
+                stop.set()
+                poller.join(5)
+                daemon.close()
+            rec["status_requests"] = count.value
+            rec["sim_lost_commands"] = sim.lost_commands().lost_cycles
+        faults = r.get("result", {}).get("faults", []) if r.get("verified") else []
+        res = r.get("result") or {}
+        rec.update(verified=bool(r.get("verified")), state=res.get("state"), faults=[f["code"] for f in faults],
+                   fault_detail=[f.get("detail", "") for f in faults], metrics=res.get("metrics", {}))
+        rec["reflexes"] = sum(f["code"] == "FLT526" for f in faults)
+        out["parts"].append(rec)
+        out["reflexes"] += rec["reflexes"]
+        if not (rec["verified"] and res.get("state") == "completed" and not faults):
+            completed = False
+            break
+    out["completed"] = completed
+    out["steal_s"] = round(_steal_s() - steal0, 3)
+    out["reflexes_in_steal"] = out["reflexes"] if out["steal_s"] > 0 else 0
+    m = [p["metrics"] for p in out["parts"] if p.get("metrics")]
+    _merge(out, m)
+    out["sim_lost_commands"] = sum(p.get("sim_lost_commands", 0) for p in out["parts"])
+    return out
+
+
+def _merge(out: dict[str, Any], ms: list[dict[str, Any]]) -> None:
+    """A run's figures from its parts' metrics: min, sum or max as each one means."""
+    def vals(k: str) -> list[float]:
+        return [float(m[k]) for m in ms if m.get(k) is not None]
+    out["success_rate_min"] = min(vals("success_rate_min"), default=None)
+    out["missed_states"] = int(sum(vals("missed_states")))
+    for k in ("tick_p50_us", "tick_p99_us", "tick_max_us", "tracking_max_mm"):
+        out[k] = max(vals(k), default=None)
+
+
+def estops(n: int, work: Path, rng: random.Random) -> list[dict[str, Any]]:
+    """``n`` e-stops at random moments of ``move_to`` motions through one daemon (see the module docstring)."""
+    from famhri_rt.motion.brake import brake_time_bound
+    from famhri_rt.robots.franka_sim_process import FrankaSimServer, cpus_off_loop
+    from famhri_rt.safety.limits import FR3
+
+    bound = brake_time_bound(FR3)
+    scene_file = ROOT / "examples" / "scene.json"
+    targets = ["plate_1", "plate_2", "cup_1", "cup_2", "fruit_1", "fruit_2"]
+    rows = []
+    with FrankaSimServer(cpus=cpus_off_loop()) as sim:
+        daemon = Daemon(scene_file, work / "estops.log")
+        try:
+            for i in range(n):
+                target = targets[i % len(targets)]
+                delay = rng.uniform(0.3, 1.5)
+                r = daemon.run([{"action": "move_to", "target": target}], estop_after_s=delay)
+                res = r.get("result") or {}
+                faults = res.get("faults", [])
+                stop = res.get("stop") or {}
+                f0 = faults[0] if faults else {}
+                row = {"target": target, "delay_s": round(delay, 3), "faults": [f["code"] for f in faults],
+                       "brake_ticks": (f0.get("tick", 0) - f0.get("values", {}).get("requested_tick", f0.get("tick", 0)))
+                       if f0 else None,
+                       "rest_s": stop.get("rest_s"), "bound_s": round(bound, 4),
+                       "stop_violations": len(res.get("stop_violations", [])),
+                       "reflexes": sum(f["code"] == "FLT526" for f in faults)}
+                rows.append(row)
+                _http("POST", "/reset")  # after an e-stop (and a reflex, if one came) the daemon is stopped
+        finally:
+            daemon.close()
+        rows.append({"sim_lost_commands": sim.lost_commands().lost_cycles})
+    return rows
+
+
+def main(argv: list[str] | None = None) -> int:
+    from famhri_rt.appendix import COMMANDS
+    from famhri_rt.robots.franka_sim_process import availability
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--commands", nargs="+", default=sorted(COMMANDS), choices=sorted(COMMANDS))
+    ap.add_argument("--estops", type=int, default=0, metavar="N", help="N e-stops at random moments (default 0)")
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    args = ap.parse_args(argv)
+    found = availability()
+    if not found.ok:
+        print(f"bench_franka: {found.reason}; install it with: {found.install_line}", file=sys.stderr)
+        return 2
+    unit0 = measure_unit_us()
+    work = Path(tempfile.mkdtemp(prefix="bench-franka-"))
+    runs = []
+    total = len(args.commands) * len(args.seeds)
+    for seed in args.seeds:
+        for command in args.commands:
+            run = run_one(command, seed, work)
+            runs.append(run)
+            print(f"[{len(runs)}/{total}] {command} seed {seed}: completed {run['completed']} reflexes "
+                  f"{run['reflexes']} success_rate_min {run.get('success_rate_min')} faults "
+                  f"{[p['faults'] for p in run['parts']]}", file=sys.stderr, flush=True)
+    stops = estops(args.estops, work, random.Random(21)) if args.estops else []
+    unit1 = measure_unit_us()
+    unit = (unit0 + unit1) / 2 if unit0 and unit1 else None
+    def agg(k: str, f: Any) -> Any:
+        xs = [r[k] for r in runs if r.get(k) is not None]
+        return f(xs) if xs else None
+    out = {"runs": runs, "completed": sum(r["completed"] for r in runs), "reflexes": sum(r["reflexes"] for r in runs),
+           "success_rate_min": agg("success_rate_min", min), "missed_states": agg("missed_states", sum),
+           "sim_lost_commands": agg("sim_lost_commands", sum), "tick_p50_us": agg("tick_p50_us", np.median),
+           "tick_p99_us": agg("tick_p99_us", max), "tick_max_us": agg("tick_max_us", max), "unit_us": unit,
+           "tracking_max_mm": agg("tracking_max_mm", max), "steal_s": agg("steal_s", sum),
+           "loadavg": load_average(), "estops": stops, "work": str(work)}
+    out["tick_p50_units"] = out["tick_p50_us"] / unit if unit and out["tick_p50_us"] is not None else None
+    out["tick_p99_units"] = out["tick_p99_us"] / unit if unit and out["tick_p99_us"] is not None else None
+    if args.json:
+        print(json.dumps(out, default=float))
+    else:
+        print(f"{out['completed']}/{len(runs)} runs completed, {out['reflexes']} reflexes, success_rate_min "
+              f"{out['success_rate_min']}, missed_states {out['missed_states']}, franka-sim lost "
+              f"{out['sim_lost_commands']}; tick p50 {out['tick_p50_us']} us ({out['tick_p50_units']} units), p99 "
+              f"{out['tick_p99_us']} us ({out['tick_p99_units']} units), max {out['tick_max_us']} us; unit {unit} us; "
+              f"tracking max {out['tracking_max_mm']} mm; steal {out['steal_s']} s; load {out['loadavg']}")
+    return 0 if out["completed"] == len(runs) and out["reflexes"] == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
