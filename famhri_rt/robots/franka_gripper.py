@@ -71,9 +71,14 @@ class FrankaGripper:
         return float(self._width.value)
 
     def command(self, cmd: GripperCommand) -> int:
-        """Send ``cmd`` to the process (returns at once); returns its number."""
+        """Send ``cmd`` to the process (returns at once); returns its number.
+
+        A command that closes the fingers (``cmd.width`` below the measured width) is a grasp with
+        ``cmd.force``; one that opens them is a move, which never squeezes (the executor's opening commands
+        carry a force too: a grasp toward 8 cm would close on the object between the fingers)."""
         self._number += 1
-        self._conn.send(("command", self._number, float(cmd.width), float(cmd.force)))
+        force = float(cmd.force) if float(cmd.width) < self.width else 0.0
+        self._conn.send(("command", self._number, float(cmd.width), force))
         return self._number
 
     def poll_reports(self) -> list[GripperReport]:

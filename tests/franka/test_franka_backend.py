@@ -148,12 +148,15 @@ def test_a_verified_plan_runs_to_its_end_through_libfranka_with_no_reflex(sessio
 
 
 def test_an_external_stop_at_speed_brakes_within_the_fr3_bound_without_a_reflex(session):
-    plan = analyse('{"steps": [{"action": "move_to", "target": "plate_2"}]}', session.feed.base).plan
+    session.feed.reset()
+    tcp = session.executor.kin.tcp_pose(session.arm.read_state().q).translation
+    far = max(("cup_2", "plate_1"), key=lambda i: np.linalg.norm(np.asarray(session.feed.base.object(i).position[:2]) - tcp[:2]))
+    plan = analyse(f'{{"steps": [{{"action": "move_to", "target": "{far}"}}]}}', session.feed.base).plan
     ex = session.executor
     peak: dict[str, int] = {}
 
-    def stop_when_fast(k: int) -> None:  # the request at the first tick above a tenth of a joint's speed limit
-        if "tick" not in peak and float(np.max(np.abs(ex.commanded.dq) / FR3_ARM.joints.dq_max)) > 0.1:
+    def stop_when_fast(k: int) -> None:  # the request at the first tick with a joint commanded above 0.15 rad/s
+        if "tick" not in peak and float(np.max(np.abs(ex.commanded.dq))) > 0.15:
             peak["tick"] = k
             ex.request_stop("e-stop test")
 
