@@ -1,29 +1,30 @@
 """The daemon's handle on its control-loop process: start, supervise, run plans, stop, watch the ticks.
 
-:class:`Arm` starts two ``spawn``ed processes, the loop
-(:mod:`.loop_process`) and its job process (compiling and pre-segment checks),
-and three threads in the daemon:
+:class:`Arm` is handed the robot cell's spec (:class:`~.cell.RobotCell`), builds the cell's daemon half
+(:class:`~.cell.DaemonCell`, :attr:`Arm.cell`) and starts two ``spawn``ed processes, the loop
+(:mod:`.loop_process`, which builds the cell's loop half) and its job process (compiling and pre-segment
+checks, under the cell's arm model), and three threads in the daemon:
 
 - the *reader* of the loop's messages (runs started and done, e-stop records,
-  scene rebuilds);
+  resets, recoveries, robot aborts);
 - the *drain* of the tick ring every :data:`DRAIN_PERIOD` s: tick statistics
-  (:class:`~.tick_stats.TickStats`) and the traces of the running plan;
-- the *perception feed* every :data:`SCENE_PERIOD` s: the newest simulation
-  state copied into a private ``MjData``, its ground-truth scene published to
-  the loop through the :class:`~.shared.SceneSlot`. This is the simulation's
-  perception, done outside the loop as a camera pipeline would be.
+  (:class:`~.tick_stats.TickStats`), the traces of the running plan and the
+  newest row;
+- the *perception feed* every :data:`SCENE_PERIOD` s: the cell's perceived scene
+  (:meth:`~.cell.DaemonCell.perceive`; in the simulation the ground truth of a
+  copy of the newest state), published to the loop through the
+  :class:`~.shared.SceneSlot` where the loop reads its scenes from there.
 
-:meth:`sync` copies the newest simulation state into a replica world (same
-scenario and seed) that the interaction pipeline renders and judges from.
 :meth:`execute` sends a verified plan and blocks its caller until the run
 ends; the caller gets an :class:`~famhri_rt.executor.executor.ExecutionResult`
 whose recorder is rebuilt from the ring. :meth:`stop` posts a stop request
-(e-stop, cancel, shutdown) that the loop honours within 2 ticks.
+(e-stop, cancel, shutdown) that the loop honours within 2 ticks. After a run
+the robot aborted (FLT526), :attr:`aborted` says why until :meth:`recover`
+has the loop recover the robot.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import multiprocessing as mp
 import os
 import threading
@@ -49,10 +50,10 @@ SCENE_PERIOD = 0.05
 #: put-on-plate run under SCHED_FIFO, each controller call timed; docs/daemon.md).
 LOOP_ENV = {"PYTHONMALLOC": "malloc", "MALLOC_TRIM_THRESHOLD_": "4000000000", "MALLOC_MMAP_THRESHOLD_": "4000000000",
             "MALLOC_TOP_PAD_": str(16 << 20)}
-#: Snapshot capacity as a multiple of the first scene's state size.
-SNAPSHOT_ROOM = 4
-#: Seconds the loop may take to start (imports, world, first scene).
+#: Seconds the loop may take to start (imports, the cell: a world, or a robot connection and its ready move).
 START_TIMEOUT = 120.0
+#: Seconds a robot recovery may take.
+RECOVER_TIMEOUT = 30.0
 
 
 class ArmError(RuntimeError):
@@ -62,22 +63,16 @@ class ArmError(RuntimeError):
 class Arm:
     """See the module docstring. ``on_event(kind, payload)`` is told of runs, e-stops and tick statistics."""
 
-    def __init__(self, scenario: str, seed: int, on_event: Callable[[str, dict[str, Any]], None] | None = None,
+    def __init__(self, cell: Any, on_event: Callable[[str, dict[str, Any]], None] | None = None,
                  pin: bool = True, hard_bound: float = 0.005) -> None:
-        import mujoco
-
-        from famhri_rt.sim.world import build_world
-
         from . import loop_process
 
         self.on_event = on_event or (lambda kind, payload: None)
-        self.scenario, self.seed = scenario, seed
-        self.replica = build_world(scenario, seed)
-        self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
-        size = mujoco.mj_stateSize(self.replica.model, self._spec)
+        self.spec = cell
+        self.cell = cell.daemon()  # ValueError for a spec that cannot be built (before any process starts)
         ctx = mp.get_context("spawn")
         self.ring, self.slot, self.latch = TickRing(ctx), SceneSlot(ctx), StopLatch(ctx)
-        self.snapshot = Snapshot(ctx, SNAPSHOT_ROOM * size)  # room for a rebuilt scene with more objects
+        self.snapshot = Snapshot(ctx, max(1, self.cell.snapshot_capacity))
         self.ring.attach()
         self.snapshot.attach()
         self._cmd, cmd_child = ctx.Pipe()
@@ -85,9 +80,10 @@ class Arm:
         cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
         loop_cpu = cpus[-1] if pin and len(cpus) > 1 else None
         other = set(cpus[:-1]) if loop_cpu is not None else None
-        self.jobs = ctx.Process(target=loop_process.jobs_main, args=(jobs_worker, None), name="famhri-jobs", daemon=True)
-        self.loop = ctx.Process(target=loop_process.main, name="famhri-loop", daemon=True,
-                                args=(scenario, seed, self.ring, self.snapshot, self.slot, self.latch, cmd_child,
+        self.jobs = ctx.Process(target=loop_process.jobs_main, args=(jobs_worker, None, cell.arm), name="famhri-jobs",
+                                daemon=True)
+        self.loop = ctx.Process(target=loop_process.main, name="famhri-loop", daemon=not cell.loop_children,
+                                args=(cell, self.ring, self.snapshot, self.slot, self.latch, cmd_child,
                                       jobs_loop, loop_cpu, hard_bound))
         saved = {k: os.environ.get(k) for k in LOOP_ENV}
         os.environ.update(LOOP_ENV)  # read by the children's interpreter and C library at their start
@@ -113,6 +109,10 @@ class Arm:
                 self.close()
                 raise ArmError(f"the control loop did not start (exit code {self.loop.exitcode}); see its log above")
         kind, info = self._cmd.recv()
+        if kind != "ready":
+            self._alive = False
+            self.close()
+            raise ArmError(f"the control loop did not start: {info}")
         self.info: dict[str, Any] = info
         self.stats = TickStats()
         self.estops: list[dict[str, Any]] = []
@@ -121,10 +121,11 @@ class Arm:
         self._lock = threading.Lock()
         self._run_no = 0
         self._run: dict[str, Any] | None = None  # the running plan's number, rows, result
-        self._scene_reply: dict[str, Any] | None = None
-        self._feed_state = np.zeros(size)
-        self._feed_world = dataclasses.replace(self.replica, data=mujoco.MjData(self.replica.model))
+        self._replies: dict[str, Any] = {}  # the loop's answers to "reset" and "recover", by kind
+        self.last_row: np.ndarray | None = None  # the newest tick row drained
+        self.aborted: str | None = None  # why the robot aborted the last motion, until a recovery
         self.latest_scene: Any = None
+        self.cell.bind(self.snapshot, lambda: self.last_row)
         self._alive = True
         self._threads = [threading.Thread(target=f, name=n, daemon=True)
                          for f, n in ((self._read, "arm-reader"), (self._drain, "arm-drain"), (self._feed, "arm-feed"))]
@@ -160,17 +161,6 @@ class Arm:
         self.latch.request(code, received)
         return received
 
-    def sync(self, world: Any = None) -> Any:
-        """Copy the newest simulation state into ``world`` (the replica by default) and return it."""
-        import mujoco
-
-        w = self.replica if world is None else world
-        state = np.zeros(mujoco.mj_stateSize(w.model, self._spec))
-        if self.snapshot.read(state):
-            mujoco.mj_setState(w.model, w.data, state, self._spec)
-            mujoco.mj_forward(w.model, w.data)
-        return w
-
     def execute(self, plan: Any) -> ExecutionResult:
         """Run a verified typed plan to its end or a safe stop; blocks the caller, never the loop."""
         with self._lock:
@@ -188,29 +178,40 @@ class Arm:
         self._run = None
         return _result(run["summary"], run["rows"])
 
-    def reset_scene(self, scenario: str, seed: int, timeout: float = 120.0) -> str | None:
-        """Rebuild the simulation (idle only); returns the loop's error, or None."""
-        from famhri_rt.sim.world import build_world
-
+    def reset_scene(self, scenario: str | None, seed: int | None, timeout: float = 120.0) -> str | None:
+        """Reset the cell's scene (idle only; the current scenario or seed where None); returns the loop's
+        error, or None. ``ValueError`` when the cell refuses the request, before the loop is asked."""
         if self._run is not None:
             raise ArmError("a plan is running")
-        replica = build_world(scenario, seed)  # raises ValueError for an unknown scenario, before the loop is asked
-        self._scene_reply = None
-        self._cmd.send(("scene", scenario, seed))
-        end = time.monotonic() + timeout
-        while self._scene_reply is None and time.monotonic() < end and self.alive:
-            time.sleep(0.05)
-        reply = self._scene_reply
-        if reply is None:
-            raise ArmError("the control loop did not rebuild the scene")
-        if reply["error"] is None:
-            import mujoco
-
-            self.scenario, self.seed, self.replica = scenario, seed, replica
-            self._feed_world = dataclasses.replace(replica, data=mujoco.MjData(replica.model))
-            self._feed_state = np.zeros(mujoco.mj_stateSize(replica.model, self._spec))
+        prepared = self.cell.prepare_reset(scenario, seed)
+        reply = self._ask("reset", ("reset", self.cell.loop_payload(prepared)), timeout)
+        if reply[1] is None:
+            self.cell.commit_reset(prepared)
+            self.cell.loop_report(reply[3])
+            self.info.update({k: v for k, v in reply[2].items() if k != "scheduling"})
             self.latest_scene = None
-        return reply["error"]
+        return reply[1]
+
+    def recover(self, timeout: float = RECOVER_TIMEOUT) -> None:
+        """Have the loop recover the robot after an abort (idle only); :class:`ArmError` when it refuses."""
+        if self._run is not None:
+            raise ArmError("a plan is running")
+        reply = self._ask("recovered", ("recover",), timeout)
+        if reply[1] is not None:
+            raise ArmError(f"the robot did not recover: {reply[1]}")
+        self.aborted = None
+
+    def _ask(self, kind: str, msg: tuple[Any, ...], timeout: float) -> tuple[Any, ...]:
+        """Send ``msg`` to the loop and wait for its ``kind`` answer."""
+        self._replies.pop(kind, None)
+        self._cmd.send(msg)
+        end = time.monotonic() + timeout
+        while kind not in self._replies and time.monotonic() < end and self.alive:
+            time.sleep(0.05)
+        reply = self._replies.pop(kind, None)
+        if reply is None:
+            raise ArmError(f"the control loop did not answer {msg[0]!r}")
+        return reply
 
     def close(self, timeout: float = 10.0) -> None:
         """Stop the loop process (after a run's safe stop) and the job process."""
@@ -238,7 +239,12 @@ class Arm:
             kind = msg[0]
             run = self._run
             if kind == "done" and run is not None and run["no"] == msg[1]:
-                run["summary"] = msg[2]
+                summary = msg[2]
+                if summary.get("aborted"):
+                    self.aborted = summary["aborted"]
+                if summary.get("report") is not None:
+                    self.cell.loop_report(summary["report"])
+                run["summary"] = summary
                 run["done"].set()
                 self.on_event("run", {"run": msg[1], "done": True})
             elif kind == "started":
@@ -246,8 +252,11 @@ class Arm:
             elif kind == "estop":
                 self.estops.append(msg[1])
                 self.on_event("estop", msg[1])
-            elif kind == "scene":
-                self._scene_reply = {"scenario": msg[1], "seed": msg[2], "error": msg[3]}
+            elif kind in ("reset", "recovered"):
+                self._replies[kind] = msg
+            elif kind == "aborted":
+                self.aborted = msg[1]
+                self.on_event("fault", {"code": "FLT526", "detail": msg[1], "idle": True})
 
     def _drain(self) -> None:
         start, last_report = 0, time.monotonic()
@@ -264,23 +273,19 @@ class Arm:
                         run["rows"].append(mine)
                         run["step"] = int(mine[-1, 4]) >> STEP_SHIFT
                 self._drained = int(rows[-1, 0])
+                self.last_row = rows[-1].copy()
             if time.monotonic() - last_report >= 1.0:
                 last_report = time.monotonic()
                 self.on_event("ticks", self.stats.window())
 
     def _feed(self) -> None:
-        import mujoco
-
-        from famhri_rt.sim.executor_channels import SimChannels
-
+        cell = self.cell
         while self._alive:
             t0 = time.monotonic()
-            world = self._feed_world
-            if self.snapshot.read(self._feed_state):
-                mujoco.mj_setState(world.model, world.data, self._feed_state, self._spec)
-                mujoco.mj_forward(world.model, world.data)
-                scene = SimChannels(world).latest()
-                self.slot.put(scene)
+            scene = cell.perceive()
+            if scene is not None:
+                if cell.feeds_loop:
+                    self.slot.put(scene)
                 self.latest_scene = scene
             time.sleep(max(0.0, SCENE_PERIOD - (time.monotonic() - t0)))
 

@@ -1,31 +1,45 @@
-"""The control-loop process: the executor's 1 kHz loop on the wall clock, for the daemon's whole life.
+"""The control-loop process: the executor's 1 kHz loop, for the daemon's whole life.
 
 The daemon starts this process (:func:`main`, ``spawn``ed) and supervises it.
-It owns the simulated world (MuJoCo stands in for the arm's hardware) and one
-:class:`~famhri_rt.executor.executor.Executor` and does nothing but ticks:
+It is handed the robot cell's spec (:class:`~.cell.RobotCell`), builds the
+cell's loop half in its loop thread (:class:`~.cell.LoopCell`: the robot
+backend and the executor's channels) and one
+:class:`~famhri_rt.executor.executor.Executor` over it, and does nothing but ticks:
 
-- **idle** between plans: hold the last commanded joint position (zero
-  velocity), step the physics in lockstep, pace to the wall clock;
+- **idle** between plans, on a robot the loop paces (the simulation, where
+  ``mj_step`` stands in for the hardware): hold the last commanded joint
+  position (zero velocity), step the robot in lockstep, pace to the wall clock;
+  on a robot that paces the loop (:class:`~famhri_rt.robot.RobotPaced`, the
+  Franka): only read its state (``step`` blocks until the next one), command
+  nothing;
 - **a run**: :meth:`Executor.run` on a verified plan sent by the daemon; its
   slow work (compiling a step, the pre-segment IK and swept-mesh checks) goes
   to the job process through :class:`~famhri_rt.executor.offload.PipeOffload`
-  while the arm holds still; perception is the newest scene the daemon
-  publishes (:class:`~.shared.SceneSlot`), computed there from a copy of the
-  simulation state, never here.
+  while the arm holds still; perception is the cell's channel (in the
+  simulation the newest scene the daemon publishes through the
+  :class:`~.shared.SceneSlot`, computed there from a copy of the simulation
+  state, never here).
 
 One clock (:class:`LoopClock`) paces idle and run ticks alike, so time spent
 between two ticks anywhere (a run's set-up included) shows as wake-up
-lateness. Every tick writes a row to the :class:`~.shared.TickRing` and, every
-:data:`SNAPSHOT_PERIOD` ticks, the simulation state to the
-:class:`~.shared.Snapshot`. Every tick reads the :class:`~.shared.StopLatch`: a
+lateness. Every tick writes a row to the :class:`~.shared.TickRing` (the
+cell's time and TCP) and, every :data:`SNAPSHOT_PERIOD` ticks, the cell's
+state (where it has one) to the :class:`~.shared.Snapshot`. Every tick reads the :class:`~.shared.StopLatch`: a
 new request goes to :meth:`Executor.request_stop` (honoured within 2 ticks),
 and the loop reports the tick the brake started (idle: the arm is already at
 rest, the request is honoured on the tick it is seen).
 
+A robot abort (FLT526, ``Executor.aborted``) ends a run like any fault; the
+run's summary says so, and the loop commands no motion of its own after it:
+``("recover",)`` (the daemon's ``POST /reset``) calls the cell's
+:meth:`~.cell.LoopCell.recover`.
+
 Messages on the command pipe, daemon to loop: ``("run", run_no, plan)``,
-``("scene", scenario, seed)``, ``("quit",)``; loop to daemon: ``("ready",
-info)``, ``("started", run_no, tick)``, ``("done", run_no, summary)``,
-``("estop", record)``, ``("scene", scenario, seed, error)``.
+``("reset", payload)``, ``("recover",)``, ``("quit",)``; loop to daemon:
+``("ready", info)`` or ``("failed", why)``, ``("started", run_no, tick)``,
+``("done", run_no, summary)``, ``("estop", record)``, ``("reset", error,
+info, report)``, ``("recovered", error)``, ``("aborted", why)`` (the robot
+could not be read between plans).
 
 Python's cyclic garbage collector is off in this process: a full collection
 stops the interpreter for milliseconds. The objects made at start are frozen out of the collector, and the
@@ -34,7 +48,8 @@ per-tick objects are freed by reference counting as before.
 
 The process asks the kernel to kill it when the daemon dies
 (``PR_SET_PDEATHSIG``), tries ``SCHED_FIFO`` and falls back to a lower nice
-value, and pins itself to the last CPU when the daemon asks for it.
+value, and pins itself to the last CPU when the daemon asks for it; processes
+the cell starts are told the other CPUs. The cell is closed when the loop ends.
 """
 
 from __future__ import annotations
@@ -44,6 +59,7 @@ import gc
 import os
 import signal
 import time
+from collections.abc import Sequence
 from multiprocessing.connection import Connection
 from typing import Any
 
@@ -100,11 +116,12 @@ class LoopClock:
 
 
 class LoopChannels:
-    """The executor's channels in the loop: scenes from the daemon, contacts and the TCP from the world."""
+    """The executor's channels in the loop: scenes from the daemon's slot, contacts and the TCP from ``inner``
+    (a channel object over the loop's own world: ``latest``, ``contacts``, ``tcp_position``)."""
 
-    def __init__(self, slot: SceneSlot, sim: Any) -> None:
-        self.slot, self.sim = slot, sim
-        self._first = sim.latest()  # until the daemon publishes (computed once, before the loop starts)
+    def __init__(self, slot: SceneSlot, inner: Any) -> None:
+        self.slot, self.inner = slot, inner
+        self._first = inner.latest()  # until the daemon publishes (computed once, before the loop starts)
 
     def latest(self) -> Any:
         """The newest scene the daemon published."""
@@ -113,11 +130,11 @@ class LoopChannels:
 
     def contacts(self) -> list[Any]:
         """Contact pairs of the world now."""
-        return self.sim.contacts()
+        return self.inner.contacts()
 
     def tcp_position(self) -> np.ndarray:
         """The world's TCP site (m)."""
-        return self.sim.tcp_position()
+        return self.inner.tcp_position()
 
 
 def scheduling(pin_cpu: int | None) -> dict[str, Any]:
@@ -164,10 +181,10 @@ def _die_with_parent() -> None:
 
 
 class ArmLoop:
-    """The loop: world, executor, idle ticks and runs (see the module docstring)."""
+    """The loop: the robot cell's loop half, the executor, idle ticks and runs (see the module docstring)."""
 
-    def __init__(self, scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: SceneSlot,
-                 latch: StopLatch, cmd: Connection, jobs: Connection, hard_bound: float = 0.005) -> None:
+    def __init__(self, spec: Any, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: StopLatch,
+                 cmd: Connection, jobs: Connection, hard_bound: float = 0.005, cpus: Sequence[int] = ()) -> None:
         self.ring, self.snapshot, self.slot, self.latch, self.cmd, self.jobs = ring, snapshot, slot, latch, cmd, jobs
         self.hard_bound = hard_bound
         ring.attach()
@@ -177,47 +194,47 @@ class ArmLoop:
         self.tick = 0
         self.seen_stop = latch.read()[0]
         self.pending_estop: dict[str, Any] | None = None
-        self.build(scenario, seed)
+        self.down: str | None = None  # the robot's abort while idle (its connection lost), until a recovery
+        self.spec = spec
+        self.cell = spec.loop(slot, cpus)  # in this thread: libfranka raises the thread that opens the robot
+        self.build()
 
-    def build(self, scenario: str, seed: int) -> None:
-        """A new world, robot backend and executor (between ticks: the clock restarts after it)."""
-        import mujoco
-
+    def build(self) -> None:
+        """An executor over the cell's robot backend and channels (between ticks: the clock restarts after it)."""
         from famhri_rt.executor.config import ExecutorConfig
         from famhri_rt.executor.executor import Executor
         from famhri_rt.executor.offload import PipeOffload
-        from famhri_rt.robot import JointCommand
-        from famhri_rt.sim.backend import MujocoPanda
-        from famhri_rt.sim.executor_channels import SimChannels
-        from famhri_rt.sim.world import build_world
+        from famhri_rt.robot import JointCommand, RobotPaced
+        from famhri_rt.safety.limits import arm_model
 
-        self.world = build_world(scenario, seed)
-        self.robot = MujocoPanda(self.world)
-        self.channels = LoopChannels(self.slot, SimChannels(self.world))
+        cell = self.cell
+        self.robot = cell.robot
+        self.robot_paced = isinstance(self.robot, RobotPaced)
         self.clock = LoopClock(self.robot.dt)
-        ex = self.executor = Executor(self.robot, self.channels, self.channels, self.channels, ExecutorConfig(paced=True, cpu_time=True, hard_bound=self.hard_bound))
+        cfg = ExecutorConfig(paced=True, cpu_time=True, hard_bound=self.hard_bound, arm=arm_model(self.spec.arm))
+        ex = self.executor = Executor(self.robot, cell.perception, cell.contacts, cell.probe, cfg)
         ex.offload, ex.pace = PipeOffload(self.jobs), self.clock
         ex.on_tick.append(self._run_tick)
         ex.on_brake_tick.append(self._brake_tick)
+        cell.attach(ex)
         ex.warm_up()
         self.hold = JointCommand(self.robot.read_state().q, np.zeros(7))
-        self._spec = mujoco.mjtState.mjSTATE_INTEGRATION
-        self._state = np.zeros(mujoco.mj_stateSize(self.world.model, self._spec))
-        self._mj = mujoco
-        self.scenario, self.seed = scenario, seed
+        self._state = np.zeros(cell.state_size)
+        self._last_idle = time.perf_counter()
         self._publish_state()
 
     # -- per tick ----------------------------------------------------------------------------
 
     def _publish_state(self) -> None:
-        self._mj.mj_getState(self.world.model, self.world.data, self._state, self._spec)
-        self.snapshot.write(self._state)
+        if self._state.shape[0]:
+            self.cell.write_state(self._state)
+            self.snapshot.write(self._state)
 
     def _row(self, flags: int, q: np.ndarray, dq: np.ndarray, ref: np.ndarray, lateness: float, compute: float) -> None:
-        r, d = self.row, self.world.data
-        r[0], r[1], r[2], r[3], r[4], r[5] = self.tick, d.time, lateness, compute, flags, self.run_no
+        r = self.row
+        r[0], r[1], r[2], r[3], r[4], r[5] = self.tick, self.cell.time(), lateness, compute, flags, self.run_no
         r[6:13], r[13:20] = q, dq
-        r[20:23] = d.site_xpos[self.world.robot.tcp_site]
+        r[20:23] = self.cell.tcp()
         r[23:26] = ref
         self.ring.write(r)
         self.tick += 1
@@ -260,6 +277,9 @@ class ArmLoop:
         self._check_latch(True)  # later requests change nothing (the arm is stopping) but are answered
 
     def _idle_tick(self) -> None:
+        if self.robot_paced:
+            self._idle_read()
+            return
         t0 = time.thread_time()
         self.robot.write_command(self.hold)
         self._check_latch(False)
@@ -267,6 +287,31 @@ class ArmLoop:
         late = self.clock.wait()
         self.robot.step()
         self._row(0, self.hold.q, self.hold.dq, self.row[23:26].copy(), late, compute)
+
+    def _idle_read(self) -> None:
+        """An idle tick of a robot that paces the loop (the Franka): read its state, command nothing.
+
+        ``step`` is libfranka's ``read_once``, which blocks until the robot's next state; the lateness is the
+        time since the last idle tick beyond one period. A robot that cannot be read (its connection lost) is
+        reported once, and the loop's clock paces it until a recovery."""
+        from famhri_rt.robot import RobotAborted
+
+        t0 = time.thread_time()
+        self._check_latch(False)
+        compute = time.thread_time() - t0
+        if self.down is None:
+            try:
+                self.robot.step()
+            except RobotAborted as exc:
+                self.down = f"{exc.kind}: {exc.reason}"
+                self.cmd.send(("aborted", self.down))
+        else:
+            self.clock.wait()
+        now = time.perf_counter()
+        late, self._last_idle = max(0.0, now - self._last_idle - self.robot.dt), now
+        st = self.robot.read_state()
+        q = st.q if st.q_commanded is None else st.q_commanded
+        self._row(0, q, self.hold.dq, self.row[23:26].copy(), late, compute)
 
     # -- the loop ----------------------------------------------------------------------------
 
@@ -292,6 +337,7 @@ class ArmLoop:
                 self.cmd.send(("started", self.run_no, self.tick))
                 try:
                     summary = _summary(self.executor.run(msg[2]), self.executor, self.tick)
+                    summary["report"] = self.cell.report()
                 except Exception as exc:  # a bug, not a fault: report it and keep holding the arm
                     summary = {"error": f"{type(exc).__name__}: {exc}", "last_tick": self.tick}
                 commanded = getattr(self.executor, "commanded", None)
@@ -300,16 +346,29 @@ class ArmLoop:
                 if self.pending_estop is not None:  # the run ended (fault or completion) before the brake began
                     self._report_stop(self.pending_estop, self.tick)
                     self.pending_estop = None
+                self._last_idle = time.perf_counter()
                 self.cmd.send(("done", self.run_no, summary))
                 self.run_no = 0
-            elif msg[0] == "scene":
+            elif msg[0] == "reset":
                 error = None
                 try:
-                    self.build(msg[1], int(msg[2]))
+                    if self.cell.reset(msg[1]):
+                        self.build()
                 except (ValueError, KeyError) as exc:
                     error = str(exc)
                 self.clock.start()
-                self.cmd.send(("scene", self.scenario, self.seed, error))
+                self._last_idle = time.perf_counter()
+                self.cmd.send(("reset", error, self.cell.info(), self.cell.report()))
+            elif msg[0] == "recover":
+                error = None
+                try:
+                    self.cell.recover()
+                    self.down = None
+                except Exception as exc:  # the robot refused (RobotAborted) or is gone: the daemon says so
+                    error = f"{type(exc).__name__}: {exc}"
+                self.clock.start()
+                self._last_idle = time.perf_counter()
+                self.cmd.send(("recovered", error))
 
 
 def _summary(result: Any, ex: Any, tick: int) -> dict[str, Any]:
@@ -318,22 +377,33 @@ def _summary(result: Any, ex: Any, tick: int) -> dict[str, Any]:
             "stop": result.stop, "stop_violations": result.stop_violations,
             "missed_deadlines": result.missed_deadlines, "duration_s": result.duration_s, "wall_s": result.wall_s,
             "retargeted": list(ex.retargeted), "unplanned_contact": ex.unplanned_contact, "blocked_by": ex.blocked_by,
-            "last_tick": tick}
+            "aborted": None if ex.aborted is None else f"{ex.aborted.kind}: {ex.aborted.reason}", "last_tick": tick}
 
 
-def main(scenario: str, seed: int, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: StopLatch,
+def main(spec: Any, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: StopLatch,
          cmd: Connection, jobs: Connection, pin_cpu: int | None, hard_bound: float = 0.005) -> None:
-    """Entry point of the loop process (``hard_bound``: FLT510's bound on one tick's compute, s)."""
+    """Entry point of the loop process: ``spec`` is the daemon's :class:`~.cell.RobotCell` (``hard_bound``:
+    FLT510's bound on one tick's compute, s). A cell that cannot be built is reported (``("failed", why)``)."""
     _die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the daemon decides when the loop stops
+    cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    others = [c for c in cpus if c != pin_cpu]  # where processes the cell starts may run
     sched = scheduling(pin_cpu)
-    loop = ArmLoop(scenario, seed, ring, snapshot, slot, latch, cmd, jobs, hard_bound)
-    sched["mlockall"] = _lock_memory()
-    cmd.send(("ready", {"scheduling": sched, "pid": os.getpid(), "scenario": scenario, "seed": seed}))
     try:
+        loop = ArmLoop(spec, ring, snapshot, slot, latch, cmd, jobs, hard_bound, others)
+    except Exception as exc:
+        cmd.send(("failed", f"{type(exc).__name__}: {exc}"))
+        raise
+    sched["mlockall"] = _lock_memory()
+    info = loop.cell.info()
+    sched.update(info.pop("scheduling", {}))  # what the robot's library granted the loop thread, if anything
+    try:
+        cmd.send(("ready", {"scheduling": sched, "pid": os.getpid(), **info}))
         loop.serve()
     except (EOFError, BrokenPipeError, KeyboardInterrupt):
         pass
+    finally:
+        loop.cell.close()
 
 
 def jobs_main(conn: Connection, pin_cpu: int | None, arm: str = "panda") -> None:

@@ -6,18 +6,25 @@ States (``GET /status``): ``stopped`` (e-stopped, until a reset), ``confirming``
 
 - An interaction runs in its own thread through the one pipeline
   (:func:`famhri_rt.trial.run_trial` with a :class:`~famhri_rt.trial.Robot`
-  on the daemon's arm): the synthetic user speaks and looks in the replica
-  world, the pipeline fuses, aligns, confirms, plans and executes on the loop.
+  on the daemon's arm): the synthetic user speaks and looks in the cell's
+  world (:class:`~.cell.Interactions`), the pipeline fuses, aligns, confirms,
+  plans and executes on the loop. A cell without interactions (the Franka,
+  which has no robot camera) refuses them (409, the cell's reason).
   Answers come from the synthetic user, or, with ``answers: "api"``, from
   ``POST /interactions/{id}/confirm`` (:class:`ApiConfirmer`; 30 s without
   an answer counts as no). Its episode goes to the episodes folder.
-- A plan (``POST /plans``) is linted against the scene now
-  (:func:`famhri_rt.dsl.analysis.analyse`, kinematic pass included) and, if it
-  verifies, runs in its own thread.
+- A plan (``POST /plans``) is linted against the cell's scene now
+  (:func:`famhri_rt.dsl.analysis.analyse`, kinematic pass included, with the
+  cell's extra checks) and, if it verifies, runs in its own thread; its
+  effects are judged where the cell has a judge.
 - E-stop, cancel and shutdown all post a stop request to the loop
   (:meth:`Arm.stop`, honoured within 2 ticks through
   ``Executor.request_stop``); a cancel or e-stop also ends the interaction at
   its next stage or question (:class:`Cancelled`).
+- A run the robot aborted (FLT526: a reflex, a lost connection) leaves the
+  daemon ``stopped`` as an e-stop does; ``POST /reset`` then has the loop
+  recover the robot (:meth:`Arm.recover`) before anything runs again. Nothing
+  retries a motion.
 """
 
 from __future__ import annotations
@@ -114,7 +121,7 @@ class TellingConfirmer:
         self.inner, self.job, self.orch = inner, job, orchestrator
 
     def ask(self, question: str, object_id: str | None, timeout_s: float, target: int | None = None) -> bool | None:
-        """Ask the synthetic user (see :class:`~famhri_rt.sim.user.confirmer.SimConfirmer`)."""
+        """Ask the synthetic user (the cell's :meth:`~.cell.Interactions.confirmer`)."""
         self.job.check()
         self.orch.publish("question", {"interaction": self.job.id, "text": question, "object": object_id,
                                        "target": target})
@@ -142,7 +149,7 @@ class Orchestrator:
     @property
     def state(self) -> str:
         """``stopped``, ``confirming``, ``executing``, ``interacting`` or ``idle``."""
-        if self.estopped:
+        if self.estopped or self.arm.aborted is not None:
             return "stopped"
         job = self.current
         if job is not None and job.question is not None:
@@ -170,7 +177,7 @@ class Orchestrator:
         return {"state": self.state, "estopped": self.estopped,
                 "interaction": job.id if job is not None and job.kind == "interaction" else None,
                 "run": job.id if job is not None and job.kind == "run" else None,
-                "scenario": self.arm.scenario, "seed": self.arm.seed, "tick": self.arm.tick, "loop_alive": self.arm.alive,
+                **self.arm.cell.status(), "robot_abort": self.arm.aborted, "tick": self.arm.tick, "loop_alive": self.arm.alive,
                 "loop_pid": self.arm.loop.pid, "pid": os.getpid(), "uptime_s": round(time.monotonic() - self.started, 3),
                 "ticks": self.arm.stats.summary(), "last_fault": self.last_fault, "estops": self.arm.estops[-50:],
                 "scheduling": self.arm.info.get("scheduling"), "lost_tick_rows": self.arm.lost_rows}
@@ -181,6 +188,8 @@ class Orchestrator:
         """:class:`Conflict` when the arm is e-stopped, its loop is gone, or other work runs."""
         if self.estopped:
             raise Conflict("the arm is e-stopped: POST /reset first")
+        if self.arm.aborted is not None:
+            raise Conflict(f"the robot aborted the last motion ({self.arm.aborted}): POST /reset recovers it")
         if not self.arm.alive:
             raise Conflict("the control loop is not running")
         job = self.current
@@ -198,6 +207,8 @@ class Orchestrator:
 
     def start_interaction(self, request: dict[str, Any]) -> Job:
         """Start one interaction (a synthetic user's ``say``/``look``, or an episode's recorded command)."""
+        if self.arm.cell.interactions is None:
+            raise Conflict(self.arm.cell.no_interactions)
         spec = self._trial_spec(request)
         job = self._claim("interaction", request)
         threading.Thread(target=self._interact, args=(job, spec), name=f"interaction-{job.id}", daemon=True).start()
@@ -208,13 +219,14 @@ class Orchestrator:
         """The trial of a request; ``ValueError`` naming the field for a look the scene does not have."""
         from famhri_rt.trial import TrialSpec, check_looks, parse_look
 
+        cell = self.arm.cell.interactions
         if request.get("recording"):
             from famhri_rt.replay.episode_files import load_episode
 
             ep = load_episode(request["recording"])
-            if (ep.scenario, ep.seed) != (self.arm.scenario, self.arm.seed):
+            if (ep.scenario, ep.seed) != (cell.scenario, cell.seed):
                 raise Conflict(f"the episode ran in {ep.scenario} seed {ep.seed}; the daemon's scene is "
-                               f"{self.arm.scenario} seed {self.arm.seed} (POST /scene/reset first)")
+                               f"{cell.scenario} seed {cell.seed} (POST /scene/reset first)")
             say, looks = str(ep.user["say"]), [x if isinstance(x, str) else tuple(x) for x in ep.user["looks"]]
             user_seed = int(ep.user.get("user_seed", 0) or 0)
         else:
@@ -227,13 +239,10 @@ class Orchestrator:
                     raise ValueError(f"look.{k}: {exc}") from None
         if not looks:
             raise ValueError("look: give one look per target of the command")
-        from famhri_rt.sim.executor_channels import SimChannels
-
-        check_looks(looks, SimChannels(self.arm.replica).latest().ids)
-        return TrialSpec(self.arm.scenario, self.arm.seed, say, looks, user_seed=user_seed)
+        check_looks(looks, cell.object_ids())
+        return TrialSpec(cell.scenario, cell.seed, say, looks, user_seed=user_seed)
 
     def _interact(self, job: Job, spec: Any) -> None:
-        from famhri_rt.sim.user.confirmer import SimConfirmer
         from famhri_rt.trial import Robot, run_trial
 
         job.state = "running"
@@ -245,11 +254,10 @@ class Orchestrator:
             self.publish("stage", {"interaction": job.id, **item})
             job.check()
 
-        world = self.arm.replica
-        confirmer = ApiConfirmer(job, self) if api else TellingConfirmer(
-            SimConfirmer(spec.looks, hover=lambda: world.tcp_pose()[0]), job, self)
+        cell = self.arm.cell.interactions
+        confirmer = ApiConfirmer(job, self) if api else TellingConfirmer(cell.confirmer(spec.looks), job, self)
         name = f"{time.strftime('%Y%m%dT%H%M%S')}_{job.id}_{spec.scenario}_seed{spec.seed}"
-        robot = Robot(world=world, sync=self.arm.sync, confirmer=confirmer, on_stage=stage, episode=name,
+        robot = Robot(world=cell.world, sync=cell.sync, confirmer=confirmer, on_stage=stage, episode=name,
                       cell=lambda frames: RemoteCell(self.arm, frames, check=job.check, on_run=self._ran))
         try:
             result = run_trial(spec, self.agents, out_dir=self.episodes, robot=robot)
@@ -265,13 +273,13 @@ class Orchestrator:
             self._end(job)
 
     def submit_plan(self, text: str) -> dict[str, Any]:
-        """Lint ``text`` against the scene now; run it when it verifies (``POST /plans``)."""
+        """Lint ``text`` against the cell's scene now; run it when it verifies (``POST /plans``)."""
         from famhri_rt.dsl.analysis import analyse
-        from famhri_rt.sim.executor_channels import SimChannels
 
         self._refuse_if_busy()  # before linting; checked again when the run is claimed
-        scene = SimChannels(self.arm.sync()).latest()
-        result = analyse(text, scene)
+        cell = self.arm.cell
+        scene = cell.plan_scene()
+        result = analyse(text, scene, extra_checks=cell.checks())
         if not result.ok or result.plan is None:
             return {"verified": False, "diagnostics": [d.as_dict() for d in result.diagnostics]}
         job = self._claim("run", {"plan": json.loads(text)})
@@ -282,16 +290,16 @@ class Orchestrator:
     def _run_plan(self, job: Job, plan: Any, scene: Any) -> None:
         from famhri_rt.dsl.bind import bind_pixels
         from famhri_rt.effects import intended_effects
-        from famhri_rt.sim.judge import Judge
 
         job.state = "running"
         self.publish("run", {"id": job.id, "started": True})
+        cell = self.arm.cell
         try:
-            judge = Judge(self.arm.sync())
+            judge = cell.judge()
             run = self.arm.execute(plan)
-            self.arm.sync()
+            cell.sync()
             self._ran(run)
-            effects = intended_effects(bind_pixels(plan, scene), scene)
+            effects = intended_effects(bind_pixels(plan, scene), scene) if judge is not None else []
             verdicts = judge.judge(effects, completed=run.completed) if run.completed and effects else []
             job.result = {"state": "completed" if run.completed else "stopped", "steps_done": run.steps_done,
                           "steps": len(plan.steps), "faults": [f.to_json() for f in run.faults],
@@ -361,7 +369,8 @@ class Orchestrator:
         return {"estopped": True, "received_tick": received}
 
     def reset(self) -> dict[str, Any]:
-        """Clear the e-stop once the arm is at rest (no plan running)."""
+        """Clear the e-stop once the arm is at rest (no plan running); after a robot abort, recover the robot
+        first (:class:`Conflict` when it refuses: the daemon stays stopped)."""
         end = time.monotonic() + 2.0
         while self.arm.busy and time.monotonic() < end:
             time.sleep(0.01)
@@ -369,18 +378,23 @@ class Orchestrator:
             raise Conflict("the arm is still stopping")
         if not self.arm.alive:
             raise Conflict("the control loop is not running; restart the daemon")
+        if self.arm.aborted is not None:
+            try:
+                self.arm.recover()
+            except ArmError as exc:
+                raise Conflict(str(exc)) from None
         self.estopped = False
         self._state_changed()
         return {"estopped": False}
 
     def reset_scene(self, scenario: str | None, seed: int | None) -> dict[str, Any]:
-        """Rebuild the simulation (idle only)."""
+        """Reset the cell's scene (idle only): the simulation rebuilt, or the Franka's scene file reloaded."""
         if self.current is not None or self.arm.busy:
             raise Conflict("busy")
-        error = self.arm.reset_scene(scenario or self.arm.scenario, self.arm.seed if seed is None else int(seed))
+        error = self.arm.reset_scene(scenario, seed)
         if error:
             raise ValueError(error)
-        return {"scenario": self.arm.scenario, "seed": self.arm.seed}
+        return {k: v for k, v in self.arm.cell.status().items() if k != "robot"}
 
     def shutdown(self, timeout: float = 15.0) -> str | None:
         """Stop the arm safely, end the interaction, stop the loop; returns what became of the work that ran."""

@@ -2,8 +2,8 @@
 
 The same interface as :class:`~famhri_rt.interaction.cell.ExecutorCell`
 (``scene``, ``frame``, ``execute``, ``config``, ``runs``), so the pipeline
-cannot tell: the scene and the robot camera's frame come from the replica
-world brought up to the loop's newest state (:meth:`Arm.sync`), and plans run
+cannot tell: the scene and the robot camera's frame come from the cell's
+world brought up to the loop's newest state (:meth:`~.cell.DaemonCell.sync`), and plans run
 in the loop (:meth:`Arm.execute`). ``check`` is called before every plan
 (the orchestrator raises there when the interaction was cancelled or the arm
 e-stopped).
@@ -33,21 +33,19 @@ class RemoteCell:
         self.runs: list[ExecutionResult] = []
 
     def scene(self) -> Scene:
-        """The ground-truth scene of the loop's newest state."""
-        from famhri_rt.sim.executor_channels import SimChannels
-
-        return SimChannels(self.arm.sync()).latest()
+        """The cell's scene of the loop's newest state."""
+        return self.arm.cell.plan_scene()
 
     def frame(self) -> Frame:
-        """The robot camera's frame of the loop's newest state (rendered from the replica)."""
-        self.arm.sync()
+        """The robot camera's frame of the loop's newest state (rendered from the cell's world)."""
+        self.arm.cell.sync()
         return self.frames.robot_frame()
 
     def execute(self, plan: Plan) -> ExecutionResult:
-        """Run ``plan`` in the loop, then bring the replica up to date."""
+        """Run ``plan`` in the loop, then bring the cell's world up to date."""
         self.check()
         result = self.arm.execute(plan)
-        self.arm.sync()
+        self.arm.cell.sync()
         self.runs.append(result)
         self.on_run(result)
         return result
