@@ -15,6 +15,7 @@ over the last second, for all ticks and apart for ticks during a pour
 
 from __future__ import annotations
 
+import time
 from typing import Any
 
 import numpy as np
@@ -23,6 +24,8 @@ from .shared import F_POUR
 
 #: Histogram range (us).
 MAX_US = 50_000
+#: Seconds between two computations of the life-long figures (:meth:`TickStats.summary`).
+SUMMARY_EVERY = 0.1
 
 
 class _Hist:
@@ -47,26 +50,34 @@ class _Hist:
         self.comp_max = max(self.comp_max, float(cu.max()))
 
     @staticmethod
-    def _pct(h: np.ndarray, q: float) -> float:
-        n = int(h.sum())
+    def _pct(h: np.ndarray, qs: tuple[float, ...]) -> list[float]:
+        """The percentiles ``qs`` (%) of histogram ``h`` (one cumulative sum for all)."""
+        c = np.cumsum(h)
+        n = int(c[-1])
         if n == 0:
-            return 0.0
-        return float(np.searchsorted(np.cumsum(h), q / 100.0 * n, side="left"))
+            return [0.0] * len(qs)
+        return [float(np.searchsorted(c, q / 100.0 * n, side="left")) for q in qs]
 
     def figures(self) -> dict[str, Any]:
-        return {"count": self.count, "lateness_p50_us": self._pct(self.late, 50), "lateness_p99_us": self._pct(self.late, 99),
+        (l50, l99), (c50, c99) = self._pct(self.late, (50, 99)), self._pct(self.comp, (50, 99))
+        return {"count": self.count, "lateness_p50_us": l50, "lateness_p99_us": l99,
                 "lateness_max_us": round(self.late_max, 1), "missed_deadlines": self.missed,
-                "tick_p50_us": self._pct(self.comp, 50), "tick_p99_us": self._pct(self.comp, 99),
-                "tick_max_us": round(self.comp_max, 1)}
+                "tick_p50_us": c50, "tick_p99_us": c99, "tick_max_us": round(self.comp_max, 1)}
 
 
 class TickStats:
-    """Life-long and last-second figures, all ticks and pour ticks apart; :meth:`add` with tick-ring rows."""
+    """Life-long and last-second figures, all ticks and pour ticks apart; :meth:`add` with tick-ring rows.
+
+    :meth:`summary` is what ``GET /status`` shows, polled up to 100 times a second: its percentiles (four
+    cumulative sums over histograms of :data:`MAX_US` bins) are recomputed only when ticks were added and
+    at most every :data:`SUMMARY_EVERY` s, so the figures are at most that old."""
 
     def __init__(self, dt: float = 0.001) -> None:
         self.dt = dt
         self.all, self.pour = _Hist(dt), _Hist(dt)
         self._window_all, self._window_pour = _Hist(dt), _Hist(dt)
+        self._summary: dict[str, Any] | None = None
+        self._summary_count, self._summary_t = -1, -np.inf
 
     def add(self, rows: np.ndarray) -> None:
         """Count tick rows (columns of :data:`~.shared.COLUMNS`)."""
@@ -78,8 +89,13 @@ class TickStats:
             h.add(late[pour], comp[pour])
 
     def summary(self) -> dict[str, Any]:
-        """Figures over the daemon's life (``pour``: the ticks during a pour)."""
-        return {**self.all.figures(), "pour": self.pour.figures()}
+        """Figures over the daemon's life (``pour``: the ticks during a pour); see the class docstring."""
+        now = time.monotonic()
+        if self._summary is None or (self.all.count != self._summary_count and now - self._summary_t >= SUMMARY_EVERY):
+            count = self.all.count
+            self._summary = {**self.all.figures(), "pour": self.pour.figures()}
+            self._summary_count, self._summary_t = count, now
+        return self._summary
 
     def window(self) -> dict[str, Any]:
         """Figures since the last call (the once-a-second event), then a new window."""
