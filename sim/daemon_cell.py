@@ -22,7 +22,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -38,6 +38,7 @@ class SimCell:
     seed: int = 1
     arm: str = "panda"
     loop_children: bool = False
+    interactive: ClassVar[bool] = True
 
     def loop(self, slot: Any, cpus: Sequence[int] = ()) -> SimLoop:
         """The loop's half (in the loop process)."""

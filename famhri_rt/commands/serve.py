@@ -159,12 +159,14 @@ def run(args: argparse.Namespace) -> int:
     for sig in (signal.SIGTERM, signal.SIGINT):  # uvicorn re-raises the signal it shut down on: end here, cleanly
         signal.signal(sig, lambda signum, frame: asked.append(signum))
     bus = EventBus()
-    agents: list[Any] = []
-    loading = threading.Thread(target=lambda: agents.append(Agents(args.backend)), name="agents-load")
+    agents: list[Any] = [] if cell.interactive else [None]  # the agents serve interactions only
+    loading = threading.Thread(target=lambda: agents.append(Agents(args.backend)) if not agents else None,
+                               name="agents-load")
     loading.start()  # the language model loads while the loop process starts
     try:
         arm = Arm(cell, on_event=bus.publish, pin=not args.no_pin, hard_bound=args.hard_bound_ms / 1e3)
     except (ArmError, ValueError) as exc:
+        loading.join()  # an interpreter shutting down under a loading thread fails in its imports
         sys.stderr.write(f"famhri serve: {exc}\n")
         return 2
     loading.join()

@@ -176,6 +176,8 @@ class RobotCell(Protocol):
     #: Whether the loop process starts processes of its own (a gripper process): it is then not a
     #: ``multiprocessing`` daemon process, which may have no children.
     loop_children: bool
+    #: Whether the daemon half offers interactions (the composition root then loads the language agents).
+    interactive: bool
 
     def loop(self, slot: SceneSlot, cpus: Sequence[int]) -> LoopCell:
         """Build the loop's half, in the loop thread; ``cpus``: where processes it starts may run (off the loop's)."""

@@ -391,9 +391,9 @@ def main(spec: Any, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: 
     sched = scheduling(pin_cpu)
     try:
         loop = ArmLoop(spec, ring, snapshot, slot, latch, cmd, jobs, hard_bound, others)
-    except Exception as exc:
+    except Exception as exc:  # no robot, no world: the daemon says why and exits 2
         cmd.send(("failed", f"{type(exc).__name__}: {exc}"))
-        raise
+        raise SystemExit(1) from None
     sched["mlockall"] = _lock_memory()
     info = loop.cell.info()
     sched.update(info.pop("scheduling", {}))  # what the robot's library granted the loop thread, if anything

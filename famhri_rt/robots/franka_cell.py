@@ -28,7 +28,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -52,6 +52,7 @@ class FrankaCell:
     gripper: bool = True
     arm: str = "fr3"
     loop_children: bool = True
+    interactive: ClassVar[bool] = False
 
     def loop(self, slot: Any, cpus: Sequence[int] = ()) -> FrankaLoop:
         """The loop's half (in the loop thread: the arm is opened here)."""

@@ -63,5 +63,6 @@ def test_both_cells_are_picklable_robot_cells() -> None:
     for cell in (SimCell("S2", 4), FrankaCell("127.0.0.1", "examples/scene.json")):
         assert isinstance(cell, RobotCell)
         assert pickle.loads(pickle.dumps(cell)) == cell
-    assert SimCell().arm == "panda" and not SimCell().loop_children
-    assert FrankaCell("h", "s").arm == "fr3" and FrankaCell("h", "s").loop_children  # the gripper process
+    assert SimCell().arm == "panda" and not SimCell().loop_children and SimCell().interactive
+    franka = FrankaCell("h", "s")
+    assert franka.arm == "fr3" and franka.loop_children and not franka.interactive  # a gripper process, no camera
