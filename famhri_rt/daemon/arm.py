@@ -25,6 +25,7 @@ has the loop recover the robot.
 
 from __future__ import annotations
 
+import atexit
 import multiprocessing as mp
 import os
 import threading
@@ -96,6 +97,8 @@ class Arm:
                     os.environ.pop(k, None)
                 else:
                     os.environ[k] = v
+        if cell.loop_children:  # not a daemon process: stopped at exit even if nobody called close
+            atexit.register(self.close)
         if other:  # the daemon's threads and the job process keep off the loop's CPU
             try:
                 os.sched_setaffinity(0, other)
