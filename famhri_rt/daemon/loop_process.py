@@ -20,7 +20,7 @@ backend and the executor's channels) and one
   :class:`~.shared.SceneSlot`, computed there from a copy of the simulation
   state, never here).
 
-One clock (:class:`LoopClock`) paces idle and run ticks alike, so time spent
+One clock (:class:`~.loop_clock.LoopClock`) paces idle and run ticks alike, so time spent
 between two ticks anywhere (a run's set-up included) shows as wake-up
 lateness. Every tick writes a row to the :class:`~.shared.TickRing` (the
 cell's time and TCP) and, every :data:`SNAPSHOT_PERIOD` ticks, the cell's
@@ -54,7 +54,6 @@ the cell starts are told the other CPUs. The cell is closed when the loop ends.
 
 from __future__ import annotations
 
-import ctypes
 import gc
 import os
 import signal
@@ -65,54 +64,14 @@ from typing import Any
 
 import numpy as np
 
+from .loop_clock import LoopClock
+from .realtime import die_with_parent, lock_memory, scheduling
 from .shared import F_BRAKE, F_POUR, F_RUN, F_TRANSIT, REASONS, STEP_SHIFT, WIDTH, SceneSlot, Snapshot, StopLatch, TickRing
 
 #: Ticks between two published simulation states (10 ms).
 SNAPSHOT_PERIOD = 10
-#: Priority asked for under SCHED_FIFO.
-FIFO_PRIORITY = 20
-#: Nice value asked for when SCHED_FIFO is refused.
-NICE = -10
-#: ``mlockall`` flag: the pages mapped now.
-MCL_CURRENT = 1
 #: Idle ticks between two collections of the young generation (the loop runs with the collector off).
 GC_PERIOD = 500
-
-
-class LoopClock:
-    """Wall-clock pacing with its own tick counter: :meth:`wait` sleeps until ``t0 + (n + 1) dt``.
-
-    The executor's ``wait(k)`` interface; ``k`` is ignored, so idle and run
-    ticks share one time line. A wake-up past its deadline is late by the
-    difference (s); the next deadline stays on the grid (no drift). A wake-up
-    more than a whole period late moves the grid by the periods it missed
-    (they are gone, as a dropped packet to the arm is), instead of running
-    them back to back: one stall counts as one missed deadline.
-    """
-
-    paced = True
-
-    def __init__(self, dt: float) -> None:
-        self.dt = dt
-        self.start()
-
-    def start(self) -> None:
-        """Restart the time line now (after a scene rebuild)."""
-        self.t0, self.n = time.perf_counter(), 0
-
-    def wait(self, k: int = 0) -> float:
-        """Wait for the next period; returns the wake-up lateness (s)."""
-        self.n += 1
-        deadline = self.t0 + self.n * self.dt
-        remaining = deadline - time.perf_counter()
-        if remaining > 2e-4:
-            time.sleep(remaining - 1.5e-4)
-        while time.perf_counter() < deadline:
-            pass
-        late = max(0.0, time.perf_counter() - deadline)
-        if late > self.dt:
-            self.t0 += (late // self.dt) * self.dt
-        return late
 
 
 class LoopChannels:
@@ -135,49 +94,6 @@ class LoopChannels:
     def tcp_position(self) -> np.ndarray:
         """The world's TCP site (m)."""
         return self.inner.tcp_position()
-
-
-def scheduling(pin_cpu: int | None) -> dict[str, Any]:
-    """Ask for real-time scheduling (``SCHED_FIFO``, else a lower nice value) and optionally pin to a CPU;
-    returns what was granted (every refusal is recorded, never raised)."""
-    got: dict[str, Any] = {"policy": "SCHED_OTHER", "nice": os.nice(0), "cpu": None}
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(FIFO_PRIORITY))
-        got["policy"] = f"SCHED_FIFO/{FIFO_PRIORITY}"
-    except (PermissionError, OSError, AttributeError) as exc:
-        got["fifo_refused"] = str(exc)
-        try:
-            got["nice"] = os.nice(NICE - os.nice(0))
-        except (PermissionError, OSError) as exc2:
-            got["nice_refused"] = str(exc2)
-    if pin_cpu is not None:
-        try:
-            os.sched_setaffinity(0, {pin_cpu})
-            got["cpu"] = pin_cpu
-        except (OSError, AttributeError) as exc:
-            got["pin_refused"] = str(exc)
-    return got
-
-
-def _lock_memory() -> str:
-    """Lock the pages the process has now in RAM (``mlockall(MCL_CURRENT)``), as real-time loops do. Not
-    ``MCL_FUTURE``: it faults every later heap extension in at once, mid-tick (a 14.5 ms tick measured).
-    Returns ``"ok"`` or why not."""
-    try:
-        libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        if libc.mlockall(MCL_CURRENT) == 0:
-            return "ok"
-        return os.strerror(ctypes.get_errno())
-    except OSError as exc:
-        return str(exc)
-
-
-def _die_with_parent() -> None:
-    try:
-        libc = ctypes.CDLL("libc.so.6", use_errno=True)
-        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-    except OSError:
-        pass
 
 
 class ArmLoop:
@@ -384,7 +300,7 @@ def main(spec: Any, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: 
          cmd: Connection, jobs: Connection, pin_cpu: int | None, hard_bound: float = 0.005) -> None:
     """Entry point of the loop process: ``spec`` is the daemon's :class:`~.cell.RobotCell` (``hard_bound``:
     FLT510's bound on one tick's compute, s). A cell that cannot be built is reported (``("failed", why)``)."""
-    _die_with_parent()
+    die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the daemon decides when the loop stops
     cpus = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
     others = [c for c in cpus if c != pin_cpu]  # where processes the cell starts may run
@@ -394,7 +310,7 @@ def main(spec: Any, ring: TickRing, snapshot: Snapshot, slot: SceneSlot, latch: 
     except Exception as exc:  # no robot, no world: the daemon says why and exits 2
         cmd.send(("failed", f"{type(exc).__name__}: {exc}"))
         raise SystemExit(1) from None
-    sched["mlockall"] = _lock_memory()
+    sched["mlockall"] = lock_memory()
     info = loop.cell.info()
     sched.update(info.pop("scheduling", {}))  # what the robot's library granted the loop thread, if anything
     try:
@@ -410,7 +326,7 @@ def jobs_main(conn: Connection, pin_cpu: int | None, arm: str = "panda") -> None
     """Entry point of the job process (compiling and pre-segment checks for the loop, under ``arm``'s limits)."""
     from famhri_rt.executor.offload import serve_jobs
 
-    _die_with_parent()
+    die_with_parent()
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if pin_cpu is not None:
         try:
