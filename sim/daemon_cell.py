@@ -203,6 +203,10 @@ class SimDaemon:
     def loop_report(self, report: Any) -> None:
         """Nothing is reported: the snapshot says it all."""
 
+    def run_metrics(self) -> dict[str, Any]:
+        """None beyond the executor's."""
+        return {}
+
     def status(self) -> dict[str, Any]:
         """``robot``, ``scenario``, ``seed``."""
         return {"robot": "sim", "scenario": self.scenario, "seed": self.seed}

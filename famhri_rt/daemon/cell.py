@@ -162,6 +162,10 @@ class DaemonCell(Protocol):
         """What :meth:`LoopCell.report` returned (after each run and reset)."""
         ...
 
+    def run_metrics(self) -> dict[str, Any]:
+        """The robot's own figures of the last run (merged into the run's metrics; ``{}`` for none)."""
+        ...
+
     def status(self) -> dict[str, Any]:
         """Fields of ``GET /status`` (``robot``, ``scenario``, ``seed``, ...); cheap, called at 100 Hz."""
         ...

@@ -304,7 +304,7 @@ class Orchestrator:
             job.result = {"state": "completed" if run.completed else "stopped", "steps_done": run.steps_done,
                           "steps": len(plan.steps), "faults": [f.to_json() for f in run.faults],
                           "stop_violations": [f.to_json() for f in run.stop_violations],
-                          "metrics": run.metrics, "effects": [v.to_json() for v in verdicts]}
+                          "metrics": {**run.metrics, **cell.run_metrics()}, "effects": [v.to_json() for v in verdicts]}
             job.state = job.result["state"]
         except ArmError as exc:
             job.state, job.error = "failed", str(exc)

@@ -20,7 +20,9 @@ SCENE.json`` hands the daemon. The pieces are :mod:`.franka_session`'s, composed
   (after each run and reset; the file's at the start) with the TCP of the newest tick row. Plans are
   verified with the FR3's reachability (:class:`~famhri_rt.skills.reachability.ReachabilityCheck` under
   the arm's limits, from the commanded joint position now), as ``famhri run-plan --robot franka`` does.
-  Effects are not judged, and interactions are refused (:attr:`FrankaDaemon.no_interactions`).
+  Effects are not judged, and interactions are refused (:attr:`FrankaDaemon.no_interactions`). A run's
+  libfranka figures (:func:`~.franka_session.franka_metrics`) come from its cycle log, which the loop
+  hands over after the run and then clears (it grows by every cycle of a motion).
 """
 
 from __future__ import annotations
@@ -34,6 +36,8 @@ import numpy as np
 
 #: Ticks between two forward-kinematics evaluations of the measured TCP in the tick rows.
 TCP_EVERY = 10
+#: The fields of :class:`~.franka.TickLog` a run's report carries to the daemon.
+CYCLE_FIELDS = ("compute", "period", "success_rate", "motion_cycle", "q", "q_d")
 #: Why ``POST /interactions`` is refused on this cell (409).
 NO_INTERACTIONS = "interactions need a robot camera, and none is configured on this path"
 
@@ -92,6 +96,7 @@ class FrankaLoop:
 
         from .franka import FrankaArm
         from .franka_gripper import FrankaGripper
+        from .franka_session import collector_off
         from .joint_move import plan_joint_move, run_joint_move
         from .scene_feed import SceneFileFeed
 
@@ -112,7 +117,8 @@ class FrankaLoop:
                 start = st.q_commanded if st.q_commanded is not None else st.q
                 if float(np.max(np.abs(start - READY_Q))) > 1e-3:
                     move = plan_joint_move(start, READY_Q, arm_model(spec.arm))
-                    run_joint_move(self.robot, move)
+                    with collector_off():
+                        run_joint_move(self.robot, move)
                     self.ready_move_s = move.duration
         except BaseException:
             self.close()
@@ -151,9 +157,14 @@ class FrankaLoop:
         """``automatic_error_recovery`` (:class:`~famhri_rt.robot.RobotAborted` when the robot refuses)."""
         self.robot.recover()
 
-    def report(self) -> Any:
-        """The feed's scene now (objects where the loop last saw them, the held one included)."""
-        return self.feed.latest()
+    def report(self) -> dict[str, Any]:
+        """The feed's scene now (objects where the loop last saw them, the held one included) and the last
+        run's cycle log as arrays (``cycles``: :class:`~.franka.TickLog`'s fields), which is then cleared: the
+        log grows by every cycle of a motion, and its figures are computed in the daemon, not here."""
+        log = self.robot.ticks
+        cycles = {f: np.asarray(getattr(log, f)) for f in CYCLE_FIELDS if hasattr(log, f)}
+        log.clear()
+        return {"scene": self.feed.latest(), "cycles": cycles}
 
     def info(self) -> dict[str, Any]:
         """The robot, what libfranka granted the loop thread (``scheduling.robot_thread``), and the ready move's
@@ -181,6 +192,7 @@ class FrankaDaemon:
         self.spec, self.arm = spec, arm_model(spec.arm)
         self._reported = self._scene = load_scene(spec.scene)  # SceneError (a ValueError) names the file
         self._tcp: np.ndarray | None = None
+        self._cycles: dict[str, np.ndarray] = {}
         self._last_row: Callable[[], np.ndarray | None] = lambda: None
         self._status = {"robot": f"franka:{spec.host}", "scenario": None, "seed": None, "scene_file": spec.scene}
 
@@ -239,10 +251,22 @@ class FrankaDaemon:
         self._reported = self._scene = prepared
         self._tcp = None
 
-    def loop_report(self, report: Any) -> None:
-        """The feed's scene after a run or a reset."""
+    def loop_report(self, report: dict[str, Any] | None) -> None:
+        """The feed's scene and the cycle log after a run or a reset."""
         if report is not None:
-            self._reported, self._tcp = report, None
+            self._reported, self._tcp = report["scene"], None
+            self._cycles = report["cycles"]
+
+    def run_metrics(self) -> dict[str, Any]:
+        """libfranka's figures of the last run (:func:`~.franka_session.franka_metrics` of its cycle log:
+        ``success_rate_min``, ``missed_states``, our tick from ``readOnce`` to ``writeOnce``,
+        ``tracking_max_mm``), computed here in the daemon; then forgotten."""
+        from .franka import TickLog
+        from .franka_session import franka_metrics
+
+        cycles, self._cycles = self._cycles, {}
+        log = TickLog(**{f: list(v) for f, v in cycles.items()})
+        return franka_metrics(log)
 
     def status(self) -> dict[str, Any]:
         """``robot``, ``scenario`` and ``seed`` (None), ``scene_file``."""

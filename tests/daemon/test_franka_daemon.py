@@ -137,6 +137,7 @@ def test_a_plan_is_verified_with_the_fr3_and_runs_without_judged_effects(franka:
     assert out["verified"] is True, out
     run = _done(d, out["run"])
     assert run["effects"] == []
+    assert run["metrics"]["cycles"] > 0 and "success_rate_min" in run["metrics"]  # libfranka's figures of the run
     assert run["state"] == "completed" or run["faults"], run
     _settle(d, run)  # a reflex on a slow machine: the daemon treats it as any robot abort
 
