@@ -145,7 +145,7 @@ class FrankaLoop:
         self._n += 1
         if self._n >= TCP_EVERY:
             self._n = 0
-            self._tcp = self.feed.kin.tcp_pose(self.robot.read_state().q).translation
+            self._tcp = self.feed.kin.tcp_pose(self.robot.read_state().q).translation.copy()
         return self._tcp
 
     def reset(self, payload: Any) -> bool:

@@ -78,6 +78,14 @@ def franka(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Daemon, P
         server.stop()
 
 
+def _children(pid: int) -> list[int]:
+    out: list[int] = []
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        out += [int(c) for c in Path(f"/proc/{pid}/task/{tid}/children").read_text().split()]
+    assert out, "the loop process started no gripper process"
+    return out
+
+
 def _loop_gone(pid: int, timeout: float = 10.0) -> bool:
     end = time.monotonic() + timeout
     while time.monotonic() < end:
@@ -118,6 +126,11 @@ def test_the_loop_opens_the_fr3_in_its_loop_thread_and_reads_it_between_plans(fr
     time.sleep(0.5)
     later = d.ok("GET", "/status")
     assert later["tick"] - first["tick"] > 100  # idle ticks: read_once on the robot's states
+    loop_cpu = first["scheduling"]["cpu"]
+    for pid in _children(first["loop_pid"]):  # the gripper process: out of the loop's real-time class and CPU
+        for tid in os.listdir(f"/proc/{pid}/task"):
+            assert os.sched_getscheduler(int(tid)) == os.SCHED_OTHER
+            assert loop_cpu is None or loop_cpu not in os.sched_getaffinity(int(tid))
     scene = d.ok("GET", "/scene")
     assert [o["id"] for o in scene["objects"]] == [o["id"] for o in json.loads(scene_file.read_text())["objects"]]
     assert abs(scene["tcp"][0] - 0.307) < 0.01 and abs(scene["tcp"][2] - 0.487) < 0.01  # the ready move was made
