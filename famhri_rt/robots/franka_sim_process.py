@@ -158,17 +158,22 @@ class FrankaSimServer:
             argv += ["--gripper-object-width", f"{self.gripper_object_width:g}"]
         return argv
 
-    def start(self) -> None:
+    def start(self, wait_for_ports_s: float = 0.0) -> None:
         """Start franka-sim and return once it accepts connections on 127.0.0.1:1337 and 1338.
 
-        Raises FrankaSimUnavailable (no venv), FrankaSimPortBusy (a port is
-        taken), FrankaSimStartTimeout, or FrankaSimError (it exited early).
+        ``wait_for_ports_s``: how long to wait while another process holds a
+        port (it is never touched). Raises FrankaSimUnavailable (no venv),
+        FrankaSimPortBusy (a port is still taken), FrankaSimStartTimeout, or
+        FrankaSimError (it exited early).
         """
         if self.running:
             return
         found = availability()
         if not found.ok:
             raise FrankaSimUnavailable(f"{found.reason}; install it with: {found.install_line}")
+        end = time.monotonic() + wait_for_ports_s
+        while not all(port_is_free(p) for p in (ARM_PORT, GRIPPER_PORT)) and time.monotonic() < end:
+            time.sleep(2.0)
         for port in (ARM_PORT, GRIPPER_PORT):
             if not port_is_free(port):
                 raise FrankaSimPortBusy(

@@ -40,22 +40,18 @@ BACK = {"steps": [{"action": "move_to", "target": "cup_1"}]}
 
 
 def _franka_sim() -> FrankaSimServer:
-    """A started franka-sim; waits while another holds the port (never touches it), then skips."""
+    """A started franka-sim; waits while another holds the port (never touches it), then fails."""
     found = availability()
     if not found.ok:
         if os.environ.get("CI") == "true":
             pytest.fail(f"franka-sim is missing under CI: {found.reason}; {found.install_line}")
         pytest.skip(f"franka-sim is not installed ({found.reason}): {found.install_line}")
-    end = time.monotonic() + PORT_WAIT_S
-    while True:
-        server = FrankaSimServer(gripper_object_width=0.05, cpus=cpus_off_loop())
-        try:
-            server.start()
-            return server
-        except FrankaSimPortBusy as exc:
-            if time.monotonic() > end:
-                pytest.skip(f"franka-sim's port stayed busy for {PORT_WAIT_S:g} s: {exc}")
-            time.sleep(10.0)
+    server = FrankaSimServer(gripper_object_width=0.05, cpus=cpus_off_loop())
+    try:
+        server.start(wait_for_ports_s=PORT_WAIT_S)
+    except FrankaSimPortBusy as exc:
+        pytest.fail(f"franka-sim's port stayed busy for {PORT_WAIT_S:g} s: {exc}")
+    return server
 
 
 @pytest.fixture(scope="module")

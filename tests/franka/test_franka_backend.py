@@ -24,6 +24,8 @@ from famhri_rt.skills.reachability import ReachabilityCheck
 
 pytest.importorskip("pylibfranka")
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+#: Seconds to wait while another franka-sim holds the fixed port.
+PORT_WAIT_S = 600.0
 FRANKA_SIM_START = np.array([0.0, 0.0, 0.0, -1.57, 0.0, 1.57, 0.785])
 
 
@@ -37,7 +39,9 @@ def session():
     from famhri_rt.robots.franka_session import open_session
 
     scene = load_scene(os.path.join(ROOT, "examples", "scene.json"))
-    with FrankaSimServer(gripper_object_width=0.05, cpus=cpus_off_loop()):
+    server = FrankaSimServer(gripper_object_width=0.05, cpus=cpus_off_loop())
+    server.start(wait_for_ports_s=PORT_WAIT_S)  # another developer's franka-sim: wait, never touch it
+    with server:
         s = open_session("127.0.0.1", scene, FR3_ARM, config=ExecutorConfig(paced=True, cpu_time=True, arm=FR3_ARM))
         yield s
         s.close()
