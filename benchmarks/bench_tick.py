@@ -34,8 +34,24 @@ contacts, the TCP probe, the recorder and the pre-segment checks), timed by
 wrappers around those calls (each adds well under a microsecond); whatever is
 left is the executor's own loop, skill compilation and plan-time IK.
 
+The same tick is also given in units of this machine's speed
+(``benchmarks/speed_unit.py``: the median of one ``pink.solve_ik`` call with
+daqp, measured once before the executions and once after them; ``unit_us`` is
+the mean of the two, ``unit_start_us`` and ``unit_end_us`` the two):
+``tick_p50_units = tick_median_us / unit_us`` and ``tick_p99_units``. Skipped
+(``None``) with ``--no-unit`` or without the ``bench`` extra.
+
+With ``--breakdown`` the controller tick itself is also split
+(``tick_breakdown``: microseconds per tick and calls per tick of the reference
+step, the forward kinematics, the distance field and its FCL calls, the damper
+rows, the diff-IK step and its parts, the jerk filter, the monitors and the
+measured-state monitors), by the same kind of wrappers (nested inside the
+tick's own, so the tick figures of a breakdown run are a few microseconds
+high).
+
 Targets (issue 4): median < 150 us, p99 < 400 us, real-time factor > 3,
-ratio < 0.5. Progress goes to stderr. Timing figures belong here, never in
+ratio < 0.5; (issue 21, libfranka's budget) ``tick_p50_units <= 1.0`` and
+``tick_p99_units <= 1.5``. Progress goes to stderr. Timing figures belong here, never in
 tests (the machine is shared: repeat runs to see the spread).
 """
 
@@ -61,6 +77,8 @@ from famhri_rt.executor.executor import Executor
 
 PLANS = ("put_on_plate", "two_on_one_plate")
 TARGETS = {"tick_median_us": 150.0, "tick_p99_us": 400.0, "realtime_factor": 3.0, "ik_ratio_vs_pink": 0.5}
+#: libfranka's budget in ``pink.solve_ik`` units (issue 21): at most these (``<=``).
+UNIT_TARGETS = {"tick_p50_units": 1.0, "tick_p99_units": 1.5}
 
 
 def log(msg: str) -> None:
@@ -107,6 +125,51 @@ def time_parts() -> None:
         setattr(owner, name, timed)
 
 
+TICK_PARTS: dict[str, float] = {}
+TICK_CALLS: dict[str, int] = {}
+
+
+def time_tick_parts() -> None:
+    """Wrap the calls inside :meth:`Controller.tick` (and the executor's measured-state monitors),
+    accumulating wall seconds in ``TICK_PARTS`` and call counts in ``TICK_CALLS``."""
+    import fcl
+
+    from famhri_rt.collision import distances
+    from famhri_rt.executor import controller
+    from famhri_rt.ik.bounds import JointVelocityBounds
+    from famhri_rt.ik.diff_ik import DiffIK
+    from famhri_rt.kinematics.panda import PandaKinematics
+    from famhri_rt.motion.cartesian_reference import CartesianReference
+    from famhri_rt.motion.joint_filter import JointFilter
+    from famhri_rt.safety import monitors, stale_sensor, tracking
+
+    def wrap(f, label):  # type: ignore[no-untyped-def]
+        def timed(*args, **kwargs):  # type: ignore[no-untyped-def]
+            t0 = time.perf_counter()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                TICK_PARTS[label] = TICK_PARTS.get(label, 0.0) + time.perf_counter() - t0
+                TICK_CALLS[label] = TICK_CALLS.get(label, 0) + 1
+        return timed
+
+    methods = [(CartesianReference, "step", "reference_step"), (PandaKinematics, "update", "kin_update"),
+               (distances.DistanceField, "measure", "distance_measure"),
+               (distances.DistanceField, "damper_rows", "damper_rows"), (DiffIK, "step", "diffik_step"),
+               (DiffIK, "_null_space", "diffik_null_space"), (JointVelocityBounds, "into", "diffik_bounds"),
+               (DiffIK, "_collision_rows", "diffik_collision_rows"), (DiffIK, "_solve", "diffik_osqp"),
+               (JointFilter, "step", "jerk_filter"), (PandaKinematics, "tcp_jacobian", "tcp_jacobian"),
+               (monitors.JointMonitor, "check", "joint_monitor"),
+               (tracking.TrackingMonitor, "check", "tracking_monitor"),
+               (stale_sensor.StaleSensorMonitor, "check", "stale_sensor_monitor")]
+    for owner, name, label in methods:
+        if hasattr(owner, name):
+            setattr(owner, name, wrap(getattr(owner, name), label))
+    for name in ("check_cartesian_speed", "check_workspace", "check_min_distance"):
+        setattr(controller, name, wrap(getattr(controller, name), name))
+    fcl.distance = wrap(fcl.distance, "fcl_distance")  # looked up at each measure call
+
+
 def run_one(plan_name: str, seed: int) -> tuple[dict, np.ndarray]:
     """Execute one example plan on S3 ``seed``; returns its figures and the tick times (us)."""
     world = build_world("S3", seed)
@@ -133,6 +196,31 @@ def run_one(plan_name: str, seed: int) -> tuple[dict, np.ndarray]:
             "tick_p99_us": m["tick_p99_us"], "tracking_rms_mm": m["tracking_rms_mm"],
             "min_distance_m": m["min_distance_m"]}
     return info, ticks_us
+
+
+def measure_unit_us(args: argparse.Namespace) -> float | None:
+    """One speed-unit measurement (``pink.solve_ik`` median, us), or ``None`` when skipped or not installed."""
+    if args.no_unit:
+        return None
+    from speed_unit import MissingBenchExtra, measure_unit
+
+    try:
+        unit = measure_unit(args.unit_calls)
+    except MissingBenchExtra as exc:
+        log(f"no speed unit: {exc}")
+        return None
+    log(f"speed unit: pink.solve_ik median {unit.median_ms * 1e3:.1f} us")
+    return unit.median_ms * 1e3
+
+
+def unit_figures(median_us: float, p99_us: float, start: float | None, end: float | None) -> dict:
+    """``unit_us`` (the mean of the start and end measurements) and the tick's median and p99 in it."""
+    if start is None or end is None:
+        return {"unit_us": None, "unit_start_us": start, "unit_end_us": end, "tick_p50_units": None,
+                "tick_p99_units": None}
+    unit = 0.5 * (start + end)
+    return {"unit_us": unit, "unit_start_us": start, "unit_end_us": end, "tick_p50_units": median_us / unit,
+            "tick_p99_units": p99_us / unit}
 
 
 def histogram(ticks_us: np.ndarray, out: Path, summary: dict) -> Path:
@@ -170,6 +258,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-ik", action="store_true", help="skip the pink comparison")
     ap.add_argument("--cpu", action="store_true", help="also time the tick in thread CPU time")
     ap.add_argument("--breakdown", action="store_true", help="also split the wall time by part of the loop")
+    ap.add_argument("--no-unit", action="store_true", help="skip the pink.solve_ik speed unit")
+    ap.add_argument("--unit-calls", type=int, default=2000, help="pink.solve_ik calls per unit measurement")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--out", type=Path, default=None, help="folder for tick_histogram.png")
     args = ap.parse_args(argv)
@@ -177,10 +267,12 @@ def main(argv: list[str] | None = None) -> int:
     import os
 
     load0 = os.getloadavg()[0]
+    unit_start = measure_unit_us(args)
     if args.cpu:
         time_cpu()
     if args.breakdown:
         time_parts()
+        time_tick_parts()
     runs, all_ticks, total = [], [], 0
     for seed in args.seeds:
         for name in args.plans:
@@ -194,6 +286,7 @@ def main(argv: list[str] | None = None) -> int:
             log(f"  {info['ticks']} ticks, completed {info['completed']}, median {info['tick_median_us']:.0f} us, "
                 f"p99 {info['tick_p99_us']:.0f} us, real-time factor {info['realtime_factor']:.2f}")
     ticks_us = np.concatenate(all_ticks)
+    unit_end = measure_unit_us(args)
     duration, wall = sum(r["duration_s"] for r in runs), sum(r["wall_s"] for r in runs)
     out = {"tick_median_us": float(np.median(ticks_us)), "tick_p99_us": float(np.percentile(ticks_us, 99)),
            "realtime_factor": duration / wall, "ik_ratio_vs_pink": None,
@@ -201,6 +294,7 @@ def main(argv: list[str] | None = None) -> int:
            "tick_p999_us": float(np.percentile(ticks_us, 99.9)), "tick_max_us": float(ticks_us.max()),
            "duration_s": duration, "wall_s": wall, "all_completed": all(r["completed"] for r in runs),
            "load": [load0, os.getloadavg()[0]], "runs": runs}
+    out.update(unit_figures(out["tick_median_us"], out["tick_p99_us"], unit_start, unit_end))
     if CPU_TICKS:
         cpu = np.asarray(CPU_TICKS) * 1e6
         out.update(tick_cpu_median_us=float(np.median(cpu)), tick_cpu_p99_us=float(np.percentile(cpu, 99)))
@@ -210,6 +304,10 @@ def main(argv: list[str] | None = None) -> int:
                             sorted(PARTS.items(), key=lambda kv: -kv[1])}
         out["breakdown"]["rest"] = {"us_per_tick": 1e6 * (wall - sum(PARTS.values())) / n,
                                     "share": 1.0 - sum(PARTS.values()) / wall}
+    if TICK_PARTS:
+        n = ticks_us.size
+        out["tick_breakdown"] = {k: {"us_per_tick": 1e6 * v / n, "calls_per_tick": TICK_CALLS[k] / n}
+                                 for k, v in sorted(TICK_PARTS.items(), key=lambda kv: -kv[1])}
     if not args.no_ik:
         import bench_ik
 
@@ -231,6 +329,15 @@ def main(argv: list[str] | None = None) -> int:
             continue
         ok = v < target if key != "realtime_factor" else v > target
         print(f"{key:<22}{v:>12.3f}{('<' if key != 'realtime_factor' else '>') + format(target, 'g'):>10}  {'yes' if ok else 'NO'}")
+    for key, target in UNIT_TARGETS.items():
+        v = out[key]
+        if v is None:
+            print(f"{key:<22}{'-':>12}{'<=' + format(target, 'g'):>10}")
+            continue
+        print(f"{key:<22}{v:>12.3f}{'<=' + format(target, 'g'):>10}  {'yes' if v <= target else 'NO'}")
+    if out["unit_us"] is not None:
+        print(f"unit_us (pink.solve_ik median) {out['unit_us']:.1f} us: {out['unit_start_us']:.1f} at start, "
+              f"{out['unit_end_us']:.1f} at end")
     print(f"over {out['ticks']} ticks of {len(runs)} runs (all completed: {out['all_completed']}); "
           f"p90 {out['tick_p90_us']:.0f} us, p99.9 {out['tick_p999_us']:.0f} us, max {out['tick_max_us']:.0f} us")
     if CPU_TICKS:
@@ -239,6 +346,9 @@ def main(argv: list[str] | None = None) -> int:
     if "breakdown" in out:
         print("wall time per tick: " + ", ".join(f"{k} {v['us_per_tick']:.0f} us ({100 * v['share']:.0f}%)"
                                                   for k, v in out["breakdown"].items()))
+    if "tick_breakdown" in out:
+        print("controller tick by part (us per tick, calls per tick): " + ", ".join(
+            f"{k} {v['us_per_tick']:.1f} ({v['calls_per_tick']:.2f})" for k, v in out["tick_breakdown"].items()))
     if "ik" in out:
         ik = out["ik"]
         print(f"diff-IK step: ours {ik['ours_median_us']:.1f} us, pink+daqp {ik['pink_median_us']:.1f} us (medians)")
