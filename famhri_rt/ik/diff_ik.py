@@ -36,6 +36,18 @@ rows have zero coefficients and an infinite bound; ``A`` is re-sent only when
 damper rows change. A failed solve returns a status with ``ok = False`` (and
 the previous command as ``dq``), never raises.
 
+Interior fast path: the QP is strictly convex (``H`` is positive definite
+for ``lambda > 0`` or a posture row, and the slack's weight ``rho > 0``), so
+when the unconstrained minimiser ``dq* = -H^{-1} g`` (one Cholesky solve,
+LAPACK ``dposv``) already satisfies every constraint (``l <= dq* <= u`` and
+each damper row with ``s = 0``), it is the QP's unique solution: the KKT
+conditions hold with all multipliers 0 (the slack at its bound ``s = 0`` has a
+zero gradient ``rho s``). Then OSQP is not called; the solution is the exact
+optimum OSQP approximates to its tolerances. Any active bound, a damper row
+that binds, or a failed factorisation falls back to OSQP, warm-started as
+before. Measured in ``bench_tick``: most ticks of the example plans take
+this path (the bounds and dampers bind near limits and obstacles only).
+
 Per tick the values go straight into the arrays OSQP reads: the upper triangle
 of ``H`` is gathered (``np.take``) into ``P``'s values, ``g``, ``l``, ``u`` are
 written in place, and the damper rows into ``A``'s values, whose CSC layout is
@@ -56,7 +68,7 @@ import numpy as np
 import osqp
 import pinocchio as pin
 from scipy import sparse
-from scipy.linalg.lapack import dgesv
+from scipy.linalg.lapack import dgesv, dposv
 
 from famhri_rt.ik.bounds import JointVelocityBounds
 from famhri_rt.ik.config import DiffIKConfig
@@ -152,6 +164,8 @@ class DiffIK:
         self._G = np.zeros((_N + 1, _N + 1))  # [Jaug | vaug]^T [Jaug | vaug] = [[H - lambda^2 I, -g]; [., .]]
         self._H_diag = self._G.reshape(-1)[: _N * (_N + 2): _N + 2]
         self._minus_g = self._G[:_N, _N]
+        self._H7 = self._G[:_N, :_N]  # H once lambda^2 is on the diagonal (the Gram block of the rows)
+        self.interior = False  # whether the last step's solution came from the interior fast path
         self._e_p = np.zeros(3)
         self._R_err = np.zeros((3, 3))
         self._dq_nom = np.zeros(_N)
@@ -265,13 +279,18 @@ class DiffIK:
         va[6] = self._sqrt_wp * min(max(pull, -c.posture_speed_max), c.posture_speed_max)
         np.dot(self._Jv.T, self._Jv, out=G)
         self._H_diag += lam2
-        G.take(self._h_flat, out=self._Px28)
-        np.negative(self._minus_g, out=self._qv7)
         relaxed = self._bounds.into(q, dq_prev, self._l7, self._u7)
         n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
         ep, er = math.hypot(*e[:3]), math.hypot(*e[3:])
-        if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._qv.tolist())):
+        self.interior = False
+        if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._minus_g.tolist())):
             return DiffIKResult(dq_prev.copy(), DiffIKStatus.FAILED, ep, er, math.nan, relaxed, n_rows)
+        x = self._interior(n_rows)
+        if x is not None:
+            self.interior = True
+            return DiffIKResult(x, DiffIKStatus.SOLVED, ep, er, 0.0, relaxed, n_rows)
+        G.take(self._h_flat, out=self._Px28)
+        np.negative(self._minus_g, out=self._qv7)
         try:
             x, status_val = self._solve(self._Px)
         except (ValueError, RuntimeError, TypeError, osqp.OSQPException):
@@ -283,6 +302,21 @@ class DiffIK:
             return DiffIKResult(dq_prev.copy(), status, ep, er, math.nan, relaxed, n_rows)
         slack = float(x[_N]) if self._nx > _N else 0.0
         return DiffIKResult(x[:_N], status, ep, er, slack, relaxed, n_rows)  # x is the solver's fresh copy
+
+    def _interior(self, n_rows: int) -> np.ndarray | None:
+        """The unconstrained minimiser ``dq* = H^{-1} (-g)`` when it satisfies every constraint (then it is
+        the QP's solution, module doc), else ``None``; a NaN fails every comparison."""
+        _, x, info = dposv(self._H7, self._minus_g)
+        if info != 0:
+            return None
+        xs = x.tolist()
+        if not all(lo <= v <= hi for v, lo, hi in zip(xs, self._l7.tolist(), self._u7.tolist())):
+            return None
+        if n_rows:  # -J_n dq <= b(d) for the active rows (A's values hold -J_n^T)
+            nx = self._nx
+            if not (x.dot(self._Ax_cols[:_N, 1:1 + n_rows]) <= self._u[nx:nx + n_rows]).all():
+                return None
+        return x
 
     def _solve(self, Px: np.ndarray) -> tuple[np.ndarray, int]:
         """Set up on the first call, then update values and solve warm-started.
