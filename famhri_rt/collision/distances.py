@@ -1,4 +1,4 @@
-"""Per-tick distances between the arm's capsules and the world (python-fcl).
+"""Per-tick distances between the arm's capsules and the world (coal; python-fcl for the plan-time objects).
 
 Pairs: every capsule against every obstacle (the table only against bodies
 above ``panda_link1``, which stands on it), and the self pairs of
@@ -20,7 +20,16 @@ and after an FCL call ``L = d - 5 mm``: FCL's GJK distances are not exact,
 and for capsules run up to 1.4 mm above the true distance (measured on 14,000
 random capsule pairs against the exact segment distance; 0.3 mm for
 capsule-box), so FCL's value itself is not a lower bound. The same margin is
-taken off the numpy bounds. A pair whose FCL distance is within 5 mm above
+taken off the numpy bounds. "FCL" below is the pair distance of the per-tick
+path, which runs on coal (Pinocchio's fork of FCL, installed with ``pin``):
+``coal.distance`` on a capsule and a box costs about 1 us from Python where
+python-fcl's costs 2-4 us, plus 2.5 us to set an FCL object's rotation, and
+python-fcl's signed distance of overlapping shapes (EPA) takes 75 us. coal's
+capsule-capsule distance is exact and its GJK runs to 1e-6; its capsule-box
+distances agree with python-fcl's within 0.4 mm (2,000 random pairs, python-fcl's
+GJK error), so the 5 mm margin is kept as it was. The obstacles carry their
+coal shapes and placements (:class:`~.obstacles.Obstacle`); python-fcl stays
+for the exact-mesh sweeps of :mod:`~.swept` and the tests' brute force. A pair whose FCL distance is within 5 mm above
 ``d_i`` is therefore asked again each tick. When the
 obstacle list is refreshed (a new scene), an obstacle of the same id and shape
 keeps its pairs' bounds, less how far it moved
@@ -56,6 +65,7 @@ import itertools
 import math
 from dataclasses import dataclass
 
+import coal
 import fcl
 import numpy as np
 
@@ -130,6 +140,22 @@ def _fcl_pair(o1: fcl.CollisionObject, o2: fcl.CollisionObject) -> tuple[float, 
     return float(d), np.asarray(res.nearest_points[0]), np.asarray(res.nearest_points[1])
 
 
+def capsule_shape(pc: PosedCapsules, i: int) -> tuple[coal.Capsule, coal.Transform3s]:
+    """Capsule ``i`` of ``pc`` as a coal shape and pose (FCL's frame: centred, axis along z)."""
+    L = float(np.linalg.norm(pc.b[i] - pc.a[i]))
+    T = _capsule_transform(pc.a[i], pc.b[i])
+    return coal.Capsule(float(pc.radius[i]), L), coal.Transform3s(T.getRotation(), T.getTranslation())
+
+
+def coal_pair(s1: coal.ShapeBase, T1: coal.Transform3s, s2: coal.ShapeBase,
+              T2: coal.Transform3s) -> tuple[float, np.ndarray, np.ndarray]:
+    """Signed distance (m) and witness points (base frame) of two coal shapes, as the per-tick path computes them."""
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    req.enable_signed_distance = True
+    d = coal.distance(s1, T1, s2, T2, req, res)
+    return float(d), res.getNearestPoint1(), res.getNearestPoint2()
+
+
 @dataclass
 class _Pairs:
     """Every pair of one obstacle list and ``exclude``: capsule-object, capsule-table, then self pairs.
@@ -167,7 +193,9 @@ class DistanceField:
         self._pj = np.array([j for _, j in self.self_pairs], dtype=int)
         pc = self.poser.pose()
         n = len(pc.names)
-        self._caps = [_capsule_object(pc, i) for i in range(n)]
+        # coal capsules (centred, axis along z, as FCL's) and their poses, set before each pair distance
+        self._shapes = [coal.Capsule(float(pc.radius[i]), float(np.linalg.norm(pc.b[i] - pc.a[i]))) for i in range(n)]
+        self._T = [coal.Transform3s() for _ in range(n)]
         self._inv_len2 = 1.0 / np.maximum(np.einsum("ij,ij->i", pc.b - pc.a, pc.b - pc.a), 1e-18)
         self._above_table = np.array([nm not in ON_TABLE for nm in pc.names])
         self._self_radii = (self.poser.radius[self._pi] + self.poser.radius[self._pj]).tolist()
@@ -190,7 +218,9 @@ class DistanceField:
         self._mask_diff = self._mask[:n, None, :] - self._mask[None, :, :]
         self.arrays = WitnessArrays.empty(n * 8 + len(self.self_pairs))
         self._pairs: _Pairs | None = None
-        self._res = fcl.DistanceResult()
+        self._res = coal.DistanceResult()
+        self._req = coal.DistanceRequest()  # signed distances (coal's default)
+        self._req.enable_signed_distance = True
         self._xbuf = np.zeros((0, 6))
 
     # -- the per-tick path ------------------------------------------------------------------
@@ -282,7 +312,7 @@ class DistanceField:
         """All pairs within the influence distance at the configuration of the last
         ``kin.update``, into :attr:`arrays` (overwritten by the next call); obstacles whose
         id is in ``exclude`` (held object, target on the final approach) are skipped."""
-        poser, infl, caps = self.poser, self.influence, self._caps
+        poser, infl, shapes, T = self.poser, self.influence, self._shapes, self._T
         poser.pose_into(gripper_width)
         ends, motion = poser._ends, self._motion
         pairs = self._pairs
@@ -306,22 +336,25 @@ class DistanceField:
             pairs = self._build_pairs(obstacles, exclude)  # fresh obstacle bounds, self bounds already advanced
         out = self.arrays
         out.clear()
-        res, req, dist, tol = self._res, _REQUEST, fcl.distance, FCL_TOLERANCE
+        res, req, dist, tol = self._res, self._req, coal.distance, FCL_TOLERANCE
         placed = 0
         centre, bound, names = poser.centre, pairs.bound, poser.names
         for k in (bound < infl).nonzero()[0].tolist():
             i, j, ob = pairs.robot_list[k], pairs.other_list[k], pairs.obstacles[k]
             if not placed >> i & 1:
-                poser.place(caps[i], i)
+                poser.place_transform(T[i], i)
                 placed |= 1 << i
             if j >= 0 and not placed >> j & 1:
-                poser.place(caps[j], j)
+                poser.place_transform(T[j], j)
                 placed |= 1 << j
-            res.min_distance = math.inf
-            d = dist(caps[i], caps[j] if ob is None else ob.obj, req, res)
+            res.clear()
+            if ob is None:
+                d = dist(shapes[i], T[i], shapes[j], T[j], req, res)
+            else:
+                d = dist(shapes[i], T[i], ob.shape, ob.placement, req, res)
             bound[k] = d - tol
             if d < infl:
-                p_robot, p_other = res.nearest_points
+                p_robot, p_other = res.getNearestPoint1(), res.getNearestPoint2()
                 if ob is None:
                     out.add(d, p_robot, p_other, i, j, names[j], centre[j].copy())
                 else:

@@ -14,6 +14,14 @@ A new scene arrives every few ticks and most of its objects have not moved:
 object is unchanged (same id, shape, size, centre and yaw; the FCL object
 included), and returns the previous list itself when nothing changed, so that
 the distance field keeps its pairs untouched.
+
+Each obstacle also carries the same shape as a coal geometry and placement
+(``shape``, ``placement``): the per-tick distances of
+:mod:`famhri_rt.collision.distances` run on coal (Pinocchio's collision
+library, installed with ``pin``), which computes a capsule-box distance in
+about a microsecond where python-fcl takes several, and 75 us when they
+overlap (its signed distance). The python-fcl object ``obj`` stays for the
+plan-time checks (:mod:`famhri_rt.collision.swept`) and the tests.
 """
 
 from __future__ import annotations
@@ -21,6 +29,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import coal
 import fcl
 import numpy as np
 
@@ -34,7 +43,8 @@ class Obstacle:
     """An FCL object with its id, bounding sphere and whether it is the table.
 
     ``geometry`` (shape and size, m) and ``yaw`` (rad) describe its placement
-    beyond the centre; ``()`` when unknown.
+    beyond the centre; ``()`` when unknown. ``shape`` and ``placement`` are the
+    same object as a coal geometry and pose (module doc).
     """
 
     id: str
@@ -44,6 +54,8 @@ class Obstacle:
     is_table: bool = False
     geometry: tuple = ()
     yaw: float = 0.0
+    shape: coal.ShapeBase | None = None
+    placement: coal.Transform3s | None = None
 
     def displacement_to(self, other: Obstacle) -> float:
         """Largest distance (m) any point of this obstacle moves to become ``other``, or
@@ -64,14 +76,16 @@ def object_obstacle(o: SceneObject) -> Obstacle:
     """FCL box or cylinder of a scene object."""
     sx, sy, sz = o.size
     if o.shape == "cylinder":
-        geom = fcl.Cylinder(sx / 2.0, sz)
+        geom, shape = fcl.Cylinder(sx / 2.0, sz), coal.Cylinder(sx / 2.0, sz)
         radius = math.hypot(sx / 2.0, sz / 2.0)
     else:
-        geom = fcl.Box(sx, sy, sz)
+        geom, shape = fcl.Box(sx, sy, sz), coal.Box(sx, sy, sz)
         radius = 0.5 * math.sqrt(sx * sx + sy * sy + sz * sz)
     p = np.asarray(o.position, dtype=float)
-    return Obstacle(o.id, fcl.CollisionObject(geom, fcl.Transform(_yaw(o.yaw), p)), p, radius,
-                    geometry=(o.shape, *map(float, o.size)), yaw=float(o.yaw))
+    R = _yaw(o.yaw)
+    return Obstacle(o.id, fcl.CollisionObject(geom, fcl.Transform(R, p)), p, radius,
+                    geometry=(o.shape, *map(float, o.size)), yaw=float(o.yaw), shape=shape,
+                    placement=coal.Transform3s(R, p.copy()))
 
 
 def _table_centre(height: float, thickness: float) -> list[float]:
@@ -85,7 +99,9 @@ def table_obstacle(height: float, half_extent: float = 1.5, thickness: float = 0
     geom = fcl.Box(2.0 * half_extent, 2.0 * half_extent, thickness)
     return Obstacle(TABLE_ID, fcl.CollisionObject(geom, fcl.Transform(np.eye(3), p)), p,
                     math.sqrt(2.0) * half_extent + thickness, is_table=True,
-                    geometry=("table", float(half_extent), float(thickness)))
+                    geometry=("table", float(half_extent), float(thickness)),
+                    shape=coal.Box(2.0 * half_extent, 2.0 * half_extent, thickness),
+                    placement=coal.Transform3s(np.eye(3), p.copy()))
 
 
 def _unchanged(ob: Obstacle, o: SceneObject) -> bool:

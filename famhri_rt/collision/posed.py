@@ -32,6 +32,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import fcl
 import numpy as np
 import pinocchio as pin
@@ -167,6 +168,11 @@ class CapsulePoser:
         """Set ``obj`` (capsule ``i``'s FCL object) to its pose of the last :meth:`pose_into`."""
         obj.setRotation(self._frames_T[i].T)
         obj.setTranslation(self.centre[i])
+
+    def place_transform(self, T: coal.Transform3s, i: int) -> None:
+        """Set the coal pose ``T`` to capsule ``i``'s FCL frame of the last :meth:`pose_into`."""
+        T.setRotation(self._frames_T[i].T)
+        T.setTranslation(self.centre[i])
 
     def fcl_rotation(self, i: int) -> np.ndarray:
         """Rotation (3x3) of capsule ``i``'s FCL frame in the base frame, after :meth:`pose_into`."""

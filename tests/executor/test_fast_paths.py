@@ -20,7 +20,7 @@ from famhri_rt.collision import (
     scene_obstacles,
     table_obstacle,
 )
-from famhri_rt.collision.distances import _capsule_object, _fcl_pair
+from famhri_rt.collision.distances import _capsule_object, _fcl_pair, capsule_shape, coal_pair
 from famhri_rt.collision.segments import point_segment_distance_sq, segment_distance
 from famhri_rt.ik import DamperRows, DiffIKConfig
 from famhri_rt.ik.bounds import JointVelocityBounds
@@ -113,20 +113,20 @@ def test_advanced_bounds_miss_no_pair_along_a_moving_arm(rng: np.random.Generato
         pc = field.poser.pose(width)
         expected = {}
         for i, name in enumerate(pc.names):
-            cap = _capsule_object(pc, i)
+            cap = capsule_shape(pc, i)
             for ob in obs:
                 if ob.id in exclude or (ob.is_table and name in ("panda_link0", "panda_link1")):
                     continue
-                d, _, _ = _fcl_pair(cap, ob.obj)
+                d, _, _ = coal_pair(*cap, ob.shape, ob.placement)
                 if d < field.influence:
                     expected[(name, ob.id)] = d
         for i, j in field.self_pairs:
-            d, _, _ = _fcl_pair(_capsule_object(pc, i), _capsule_object(pc, j))
+            d, _, _ = coal_pair(*capsule_shape(pc, i), *capsule_shape(pc, j))
             if d < field.influence:
                 expected[(pc.names[i], pc.names[j])] = d
         assert set(found) == set(expected), k
-        for key, d in expected.items():  # FCL on the same capsule, framed differently about its axis: GJK's tolerance
-            assert found[key] == pytest.approx(d, abs=2e-3)
+        for key, d in expected.items():  # the same capsule, framed differently about its axis: GJK's tolerance
+            assert found[key] == pytest.approx(d, abs=1e-5)
         kinds |= {"self" if o.startswith("panda") else "table" if o == "__table__" else "object" for _, o in found}
     assert kinds >= {"self", "object"}
 
