@@ -71,9 +71,11 @@ from scipy import sparse
 from scipy.linalg.lapack import dgesv, dposv
 
 from famhri_rt.ik.bounds import JointVelocityBounds
+from famhri_rt.ik.compiled import compiled
 from famhri_rt.ik.config import DiffIKConfig
 from famhri_rt.ik.dampers import CollisionRow, DamperRows, active_rows, damper_bound
 from famhri_rt.ik.qp_status import DiffIKStatus, status_from_osqp
+from famhri_rt.ik.step_kernel import S_DQ, S_NPREV, S_P, S_Q, S_QNOM, S_W, StepKernel, build_step_function
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.motion.state import CartesianState
 
@@ -111,7 +113,8 @@ def man_check(m: float) -> float:
 class DiffIK:
     """The per-tick QP; build once, call :meth:`step` every period."""
 
-    def __init__(self, kinematics: PandaKinematics, config: DiffIKConfig | None = None) -> None:
+    def __init__(self, kinematics: PandaKinematics, config: DiffIKConfig | None = None,
+                 use_kernel: bool = True) -> None:
         self.kin, self.cfg = kinematics, config or DiffIKConfig()
         c = self.cfg
         m = c.max_collision_rows
@@ -181,6 +184,14 @@ class DiffIK:
         self._sol = self._info = None  # the compiled solver's persistent solution and info objects
         self._a_dirty = True
         self._had_rows = False
+        self.kernel: StepKernel | None = None
+        if use_kernel:
+            fn = compiled(build_step_function(c, self._bounds, self._nx, m, *self._h_idx))
+            self.kernel = StepKernel(fn, kinematics.data.J, self._tcp_p, self._tcp_R, self._Ax, self._u,
+                                     self._Px28, self._qv7, self._l7, self._u7)
+            self._ks = self.kernel.state
+            self._k_views = (self._ks[S_Q:S_Q + _N], self._ks[S_DQ:S_DQ + _N], self._ks[S_QNOM:S_QNOM + _N],
+                             self._ks[S_NPREV:S_NPREV + _N], self._ks[S_P:S_W + 3])
 
     @staticmethod
     def _pattern(M: sparse.csc_matrix) -> tuple[np.ndarray, np.ndarray]:
@@ -260,7 +271,42 @@ class DiffIK:
 
         ``ref`` is the reference at the *current* time: its twist is the
         feed-forward over the coming period.
+
+        With the kernel (:mod:`~famhri_rt.ik.step_kernel`) the arithmetic of
+        the tick runs as one casadi evaluation; whenever the kernel's
+        requirements do not hold (near a position bound, at a start or a
+        singularity, a rotation error near pi, a non-finite figure) the numpy
+        path below computes the tick, as it would without the kernel.
         """
+        kern = self.kernel
+        if kern is None:
+            return self._step_numpy(q, dq_prev, ref, q_nom, collisions)
+        c = self.cfg
+        n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
+        self.kin.update(q)  # the kernel reads data.J and the TCP pose in place
+        kq, kdq, knom, kn, kref = self._k_views
+        kq[:] = q
+        kdq[:] = dq_prev
+        knom[:] = q_nom
+        kn[:] = self._n_prev
+        np.concatenate((ref.p, ref.R.reshape(9), ref.v, ref.w), out=kref)
+        kern()
+        ok, inside, man, ep, er = kern.info.tolist()
+        if not ok:
+            return self._step_numpy(q, dq_prev, ref, q_nom, collisions, n_rows)
+        self.manipulability = man
+        if man > 1e-12:
+            self._n_prev = kern.n.copy()
+        if inside:
+            self.interior = True
+            return DiffIKResult(kern.x.copy(), DiffIKStatus.SOLVED, ep, er, 0.0, False, n_rows)
+        self.interior = False
+        return self._osqp_result(dq_prev, ep, er, False, n_rows)  # P's values and q written by the kernel
+
+    def _step_numpy(self, q: np.ndarray, dq_prev: np.ndarray, ref: CartesianState, q_nom: np.ndarray,
+                    collisions: list[CollisionRow] | DamperRows | None = None, n_rows: int | None = None
+                    ) -> DiffIKResult:
+        """:meth:`step` in numpy and LAPACK calls (``n_rows``: the damper rows already written)."""
         c = self.cfg
         J = self.kin.tcp_jacobian(q)
         e_p = np.subtract(ref.p, self._tcp_p, out=self._e_p)
@@ -280,7 +326,8 @@ class DiffIK:
         np.dot(self._Jv.T, self._Jv, out=G)
         self._H_diag += lam2
         relaxed = self._bounds.into(q, dq_prev, self._l7, self._u7)
-        n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
+        if n_rows is None:
+            n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
         ep, er = math.hypot(*e[:3]), math.hypot(*e[3:])
         self.interior = False
         if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._minus_g.tolist())):
@@ -291,6 +338,10 @@ class DiffIK:
             return DiffIKResult(x, DiffIKStatus.SOLVED, ep, er, 0.0, relaxed, n_rows)
         G.take(self._h_flat, out=self._Px28)
         np.negative(self._minus_g, out=self._qv7)
+        return self._osqp_result(dq_prev, ep, er, relaxed, n_rows)
+
+    def _osqp_result(self, dq_prev: np.ndarray, ep: float, er: float, relaxed: bool, n_rows: int) -> DiffIKResult:
+        """OSQP on the values already written (``P``'s, ``q``, ``l``, ``u``, ``A``'s) and the result."""
         try:
             x, status_val = self._solve(self._Px)
         except (ValueError, RuntimeError, TypeError, osqp.OSQPException):

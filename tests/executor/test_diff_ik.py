@@ -113,8 +113,9 @@ def test_failed_solve_returns_a_status(kin: PandaKinematics) -> None:
 
 def test_rejected_problem_data_fail_the_step(kin: PandaKinematics) -> None:
     """OSQP keeps the old problem when it rejects an update (here an empty box, l > u): that
-    tick must fail, never return the previous solution."""
-    ik = DiffIK(kin)
+    tick must fail, never return the previous solution. (The numpy path: the bounds are patched,
+    which the step kernel computes itself.)"""
+    ik = DiffIK(kin, use_kernel=False)
     state = CartesianState.at_rest(kin.tcp_pose(READY_Q).translation, kin.tcp_pose(READY_Q).rotation)
     assert ik.step(READY_Q, np.zeros(7), state, READY_Q).ok
     into = ik._bounds.into

@@ -1,0 +1,128 @@
+"""The casadi step kernel of the diff-IK gives the numpy path's results, tick by tick."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from famhri_rt.ik import DiffIK, DiffIKConfig, DiffIKStatus
+from famhri_rt.ik.dampers import DamperRows
+from famhri_rt.kinematics import PandaKinematics
+from famhri_rt.motion import CartesianState, CircleReference, JointFilter
+from famhri_rt.robot import READY_Q
+from famhri_rt.safety.limits import PANDA
+
+
+def _pair(kin: PandaKinematics, cfg: DiffIKConfig | None = None) -> tuple[DiffIK, DiffIK]:
+    fast, slow = DiffIK(kin, cfg), DiffIK(kin, cfg, use_kernel=False)
+    assert fast.kernel is not None and slow.kernel is None
+    return fast, slow
+
+
+def _ref(kin: PandaKinematics, q: np.ndarray, rng: np.random.Generator, scale: float) -> CartesianState:
+    M = kin.tcp_pose(q)
+    R = pin.exp3(scale * rng.normal(size=3)) @ M.rotation
+    return CartesianState(M.translation + scale * 0.1 * rng.normal(size=3), R, 0.2 * rng.normal(size=3),
+                          0.3 * rng.normal(size=3))
+
+
+def _rows(rng: np.random.Generator, k: int) -> DamperRows:
+    rows = DamperRows.empty(12)
+    rows.count = k
+    rows.rate[:k] = rng.normal(size=(k, 7))
+    rows.distance[:k] = np.sort(rng.uniform(0.0, 0.1, size=k))
+    return rows
+
+
+def _same(a, b, interior: bool = True) -> None:  # type: ignore[no-untyped-def]
+    """Equal results: to rounding from the interior path, to OSQP's tolerance (1e-6) from OSQP."""
+    assert a.status == b.status
+    np.testing.assert_allclose(a.dq, b.dq, rtol=0.0, atol=1e-9 if interior else 2e-5)
+    assert abs(a.position_error - b.position_error) < 1e-12 and abs(a.rotation_error - b.rotation_error) < 1e-9
+    assert a.relaxed_bounds == b.relaxed_bounds and a.active_collision_rows == b.active_collision_rows
+
+
+def test_kernel_equals_the_numpy_path_on_random_ticks(kin: PandaKinematics, rng: np.random.Generator) -> None:
+    fast, slow = _pair(kin)
+    used = {"interior": 0, "osqp": 0, "numpy": 0}
+    for t in range(400):
+        q = READY_Q + 0.4 * rng.normal(size=7)
+        dq_prev = rng.uniform(-0.5, 0.5, size=7)
+        ref = _ref(kin, q, rng, [1e-4, 1e-2, 0.2][t % 3])
+        rows = _rows(rng, t % 4) if t % 2 else None
+        a = fast.step(q, dq_prev, ref, READY_Q, rows)
+        b = slow.step(q, dq_prev, ref, READY_Q, rows)
+        assert fast.interior == slow.interior
+        _same(a, b, fast.interior)
+        assert abs(fast.manipulability - slow.manipulability) < 1e-10
+        fast_ok = bool(fast.kernel.info[0])  # type: ignore[union-attr]
+        used["numpy" if not fast_ok else ("interior" if fast.interior else "osqp")] += 1
+    assert used["osqp"] > 0 and used["numpy"] > 0, used
+
+
+def test_kernel_equals_the_numpy_path_along_a_tracked_circle(kin: PandaKinematics) -> None:
+    fast, slow = _pair(kin)
+    M = kin.tcp_pose(READY_Q)
+    ref = CircleReference(M.translation, M.rotation, radius=0.05, speed=0.25, dt=0.001)
+    filt = JointFilter(READY_Q, 0.001)
+    q, dq, interior = READY_Q.copy(), np.zeros(7), 0
+    for _ in range(1500):
+        a = fast.step(q, dq, ref.state, READY_Q)
+        b = slow.step(q, dq, ref.state, READY_Q)
+        assert fast.interior == slow.interior
+        _same(a, b, fast.interior)
+        interior += fast.interior and bool(fast.kernel.info[0])  # type: ignore[union-attr]
+        ref.step()
+        cmd = filt.step(b.dq)
+        q, dq = cmd.q, cmd.dq
+    assert interior > 1000
+
+
+def test_kernel_hands_limits_and_starts_to_the_numpy_path(kin: PandaKinematics) -> None:
+    fast, slow = _pair(kin)
+    M = kin.tcp_pose(READY_Q)
+    ref = CartesianState.at_rest(M.translation, M.rotation)
+    # the first tick (no previous null-space direction) and a joint at its margin
+    for q in (READY_Q, np.minimum(READY_Q + np.array([0, 0, 0, 0, 0, 0, 3.0]), PANDA.q_max - 0.01)):
+        a, b = fast.step(q, np.zeros(7), ref, READY_Q), slow.step(q, np.zeros(7), ref, READY_Q)
+        assert not fast.kernel.info[0]  # type: ignore[union-attr]
+        _same(a, b, fast.interior)
+
+
+def test_kernel_fails_like_the_numpy_path_on_a_nan(kin: PandaKinematics) -> None:
+    fast, slow = _pair(kin)
+    M = kin.tcp_pose(READY_Q)
+    ref = CartesianState.at_rest(M.translation, M.rotation)
+    fast.step(READY_Q, np.zeros(7), ref, READY_Q)
+    slow.step(READY_Q, np.zeros(7), ref, READY_Q)
+    bad = CartesianState.at_rest(M.translation + np.array([np.nan, 0.0, 0.0]), M.rotation)
+    a, b = fast.step(READY_Q, np.zeros(7), bad, READY_Q), slow.step(READY_Q, np.zeros(7), bad, READY_Q)
+    assert a.status is DiffIKStatus.FAILED and b.status is DiffIKStatus.FAILED
+
+
+def test_kernel_tracks_a_configuration_in_the_fr3_config(kin: PandaKinematics, rng: np.random.Generator) -> None:
+    from famhri_rt.executor.config import ExecutorConfig
+    from famhri_rt.safety.limits import FR3_ARM
+
+    cfg = ExecutorConfig(arm=FR3_ARM).diffik
+    assert cfg.envelope is not None
+    fast, slow = _pair(kin, cfg)
+    for _ in range(100):
+        q = READY_Q + 0.3 * rng.normal(size=7)
+        ref = _ref(kin, q, rng, 1e-2)
+        dq_prev = rng.uniform(-0.3, 0.3, size=7)
+        a, b = fast.step(q, dq_prev, ref, READY_Q), slow.step(q, dq_prev, ref, READY_Q)
+        _same(a, b, fast.interior and slow.interior)
+
+
+def test_the_virtual_machine_fallback_gives_the_compiled_results(kin: PandaKinematics, rng: np.random.Generator,
+                                                                 monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    fast = DiffIK(kin)
+    monkeypatch.setenv("FAMHRI_NO_COMPILE", "1")
+    vm = DiffIK(kin)
+    assert vm.kernel is not None and not vm.kernel.fn.is_a("External")
+    for _ in range(50):
+        q = READY_Q + 0.3 * rng.normal(size=7)
+        ref = _ref(kin, q, rng, 1e-3)
+        a, b = fast.step(q, np.zeros(7), ref, READY_Q), vm.step(q, np.zeros(7), ref, READY_Q)
+        _same(a, b, fast.interior and vm.interior)
