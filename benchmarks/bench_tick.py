@@ -43,7 +43,7 @@ the mean of the two, ``unit_start_us`` and ``unit_end_us`` the two):
 
 With ``--breakdown`` the controller tick itself is also split
 (``tick_breakdown``: microseconds per tick and calls per tick of the reference
-step, the forward kinematics, the distance field and its FCL calls, the damper
+step, the forward kinematics, the distance field and its coal pair distances, the damper
 rows, the diff-IK step and its parts, the jerk filter, the monitors and the
 measured-state monitors), by the same kind of wrappers (nested inside the
 tick's own, so the tick figures of a breakdown run are a few microseconds
@@ -132,7 +132,7 @@ TICK_CALLS: dict[str, int] = {}
 def time_tick_parts() -> None:
     """Wrap the calls inside :meth:`Controller.tick` (and the executor's measured-state monitors),
     accumulating wall seconds in ``TICK_PARTS`` and call counts in ``TICK_CALLS``."""
-    import fcl
+    import coal
 
     from famhri_rt.collision import distances
     from famhri_rt.executor import controller
@@ -158,6 +158,7 @@ def time_tick_parts() -> None:
                (distances.DistanceField, "damper_rows", "damper_rows"), (DiffIK, "step", "diffik_step"),
                (DiffIK, "_null_space", "diffik_null_space"), (JointVelocityBounds, "into", "diffik_bounds"),
                (DiffIK, "_collision_rows", "diffik_collision_rows"), (DiffIK, "_solve", "diffik_osqp"),
+               (DiffIK, "_step_numpy", "diffik_numpy_path"),
                (JointFilter, "step", "jerk_filter"), (PandaKinematics, "tcp_jacobian", "tcp_jacobian"),
                (monitors.JointMonitor, "check", "joint_monitor"),
                (tracking.TrackingMonitor, "check", "tracking_monitor"),
@@ -167,7 +168,7 @@ def time_tick_parts() -> None:
             setattr(owner, name, wrap(getattr(owner, name), label))
     for name in ("check_cartesian_speed", "check_workspace", "check_min_distance"):
         setattr(controller, name, wrap(getattr(controller, name), name))
-    fcl.distance = wrap(fcl.distance, "fcl_distance")  # looked up at each measure call
+    coal.distance = wrap(coal.distance, "coal_distance")  # looked up at each measure call
 
 
 def run_one(plan_name: str, seed: int) -> tuple[dict, np.ndarray]:

@@ -35,7 +35,6 @@ from famhri_rt.collision.distances import DistanceField
 from famhri_rt.collision.obstacles import Obstacle, scene_obstacles
 from famhri_rt.collision.proxies import panda_proxies
 from famhri_rt.dsl.scene import Scene
-from famhri_rt.ik.dampers import DamperRows
 from famhri_rt.ik.diff_ik import DiffIK
 from famhri_rt.ik.qp_status import DiffIKStatus
 from famhri_rt.kinematics.panda import PandaKinematics
@@ -68,7 +67,7 @@ class Controller:
         self.kin, self.cfg = kin, cfg
         self.ik = DiffIK(kin, cfg.diffik)
         self.field = DistanceField(kin, panda_proxies(), cfg.diffik.dampers.d_influence)
-        self._rows = DamperRows.empty(max(cfg.diffik.max_collision_rows, 1), kin.nq)
+        self._rows = self.ik.rows  # the QP's own buffer: its kernel reads the rows in place
         self._v_max = min(cfg.speed_factor * cfg.motion.v_max, cfg.arm.cartesian.v_max)  # m/s, FLT505's bound
         self._tcp_p = kin.data.oMf[kin.tcp_id].translation  # live view
         self.obstacles: list[Obstacle] = []

@@ -75,7 +75,8 @@ from famhri_rt.ik.compiled import compiled
 from famhri_rt.ik.config import DiffIKConfig
 from famhri_rt.ik.dampers import CollisionRow, DamperRows, active_rows, damper_bound
 from famhri_rt.ik.qp_status import DiffIKStatus, status_from_osqp
-from famhri_rt.ik.step_kernel import S_DQ, S_NPREV, S_P, S_Q, S_QNOM, S_W, StepKernel, build_step_function
+from famhri_rt.ik.step_kernel import (S_COUNT, S_DQ, S_NPREV, S_P, S_Q, S_QNOM, S_W, StepKernel,
+                                      build_step_function)
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.motion.state import CartesianState
 
@@ -185,10 +186,13 @@ class DiffIK:
         self._a_dirty = True
         self._had_rows = False
         self.kernel: StepKernel | None = None
-        if use_kernel:
+        #: the damper rows the kernel reads in place (pass this object to :meth:`step` to avoid a copy)
+        self.rows = DamperRows.empty(max(m, 1), _N)
+        if use_kernel and m > 0:
             fn = compiled(build_step_function(c, self._bounds, self._nx, m, *self._h_idx))
-            self.kernel = StepKernel(fn, kinematics.data.J, self._tcp_p, self._tcp_R, self._Ax, self._u,
-                                     self._Px28, self._qv7, self._l7, self._u7)
+            self.kernel = StepKernel(fn, kinematics.data.J, self._tcp_p, self._tcp_R, self.rows.rate,
+                                     self.rows.distance, self._Px28, self._qv7, self._l7, self._u7, self._Ax,
+                                     self._u[self._nx:])
             self._ks = self.kernel.state
             self._k_views = (self._ks[S_Q:S_Q + _N], self._ks[S_DQ:S_DQ + _N], self._ks[S_QNOM:S_QNOM + _N],
                              self._ks[S_NPREV:S_NPREV + _N], self._ks[S_P:S_W + 3])
@@ -279,10 +283,13 @@ class DiffIK:
         path below computes the tick, as it would without the kernel.
         """
         kern = self.kernel
-        if kern is None:
+        if kern is None or not (collisions is None or isinstance(collisions, DamperRows)):
             return self._step_numpy(q, dq_prev, ref, q_nom, collisions)
-        c = self.cfg
-        n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
+        rows, m = self.rows, self.cfg.max_collision_rows
+        n_rows = 0 if collisions is None else min(collisions.count, m)
+        if n_rows and collisions is not rows:
+            rows.rate[:n_rows], rows.distance[:n_rows] = collisions.rate[:n_rows], collisions.distance[:n_rows]
+        self._ks[S_COUNT] = n_rows
         self.kin.update(q)  # the kernel reads data.J and the TCP pose in place
         kq, kdq, knom, kn, kref = self._k_views
         kq[:] = q
@@ -290,10 +297,14 @@ class DiffIK:
         knom[:] = q_nom
         kn[:] = self._n_prev
         np.concatenate((ref.p, ref.R.reshape(9), ref.v, ref.w), out=kref)
-        kern()
+        kern()  # also writes every damper row of A's values and u
         ok, inside, man, ep, er = kern.info.tolist()
         if not ok:
-            return self._step_numpy(q, dq_prev, ref, q_nom, collisions, n_rows)
+            self._n_rows = m  # the numpy path rewrites (or zeroes) every row the kernel wrote
+            return self._step_numpy(q, dq_prev, ref, q_nom, collisions)
+        if n_rows or self._n_rows:
+            self._a_dirty = True
+        self._n_rows = n_rows
         self.manipulability = man
         if man > 1e-12:
             self._n_prev = kern.n.copy()
@@ -304,9 +315,8 @@ class DiffIK:
         return self._osqp_result(dq_prev, ep, er, False, n_rows)  # P's values and q written by the kernel
 
     def _step_numpy(self, q: np.ndarray, dq_prev: np.ndarray, ref: CartesianState, q_nom: np.ndarray,
-                    collisions: list[CollisionRow] | DamperRows | None = None, n_rows: int | None = None
-                    ) -> DiffIKResult:
-        """:meth:`step` in numpy and LAPACK calls (``n_rows``: the damper rows already written)."""
+                    collisions: list[CollisionRow] | DamperRows | None = None) -> DiffIKResult:
+        """:meth:`step` in numpy and LAPACK calls."""
         c = self.cfg
         J = self.kin.tcp_jacobian(q)
         e_p = np.subtract(ref.p, self._tcp_p, out=self._e_p)
@@ -326,8 +336,7 @@ class DiffIK:
         np.dot(self._Jv.T, self._Jv, out=G)
         self._H_diag += lam2
         relaxed = self._bounds.into(q, dq_prev, self._l7, self._u7)
-        if n_rows is None:
-            n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
+        n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
         ep, er = math.hypot(*e[:3]), math.hypot(*e[3:])
         self.interior = False
         if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._minus_g.tolist())):

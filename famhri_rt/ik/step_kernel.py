@@ -15,12 +15,13 @@ Inputs (every one a 1-D float64 array read in place):
   joint Jacobian ``[v_i; w_i]``; the TCP Jacobian (``LOCAL_WORLD_ALIGNED``) is
   ``J = [v_i + w_i x p; w_i]`` with ``p`` the TCP position;
 - ``p`` (3), ``R`` (9, column-major): the TCP pose, ``data.oMf[tcp]``'s views;
-- ``s`` (46): ``q, dq_prev, q_nom, n_prev`` (7 each, rad, rad/s), then the
+- ``s`` (47): ``q, dq_prev, q_nom, n_prev`` (7 each, rad, rad/s), then the
   reference ``p_ref`` (3, m), ``R_ref`` (9, row-major), ``v_ref`` (3, m/s),
-  ``w_ref`` (3, rad/s), written by the caller each tick;
-- ``A_x``, ``u``: the QP's constraint values and upper bounds as
-  :class:`~famhri_rt.ik.diff_ik.DiffIK` keeps them (damper rows ``-J_n`` and
-  their bounds ``b(d)``, unused rows zero with an infinite bound).
+  ``w_ref`` (3, rad/s), and the number ``k`` of damper rows, written by the
+  caller each tick;
+- ``rate`` (``m x 7``, row-major) and ``distance`` (``m``): the arrays of a
+  :class:`~famhri_rt.ik.dampers.DamperRows`, rows ``J_n`` (closest first) and
+  their distances ``d`` (m), of which the first ``k`` are used.
 
 The graph computes, as the module doc of :mod:`~famhri_rt.ik.diff_ik` states:
 
@@ -36,13 +37,18 @@ The graph computes, as the module doc of :mod:`~famhri_rt.ik.diff_ik` states:
 - the far-from-limits box ``max(dq_prev - a dt, -v) <= dq <= min(dq_prev +
   a dt, v)`` (required: every joint farther than ``g_far`` from its position
   bound, :class:`~famhri_rt.ik.bounds.JointVelocityBounds`);
+- the damper rows of the constraint matrix ``A`` (its CSC values: per column
+  the identity entry, then ``-J_n`` of the ``m`` rows, the slack's column
+  ``-1``) and their bounds ``b(d) = xi (d - d_s) / (d_i - d_s)``; rows ``>= k``
+  are zero with an infinite bound (required: every used row has ``d < d_i``
+  and finite entries, else the numpy path filters them);
 - ``dq* = H^{-1} (-g)`` by a Cholesky factorisation (a non-positive pivot
   gives NaN, which fails every test), and whether ``dq*`` satisfies the box
   and every damper row (``-J_n dq* <= b(d)``).
 
-Outputs: ``dq*`` (7), ``H``'s 28 values and ``g`` (7) and the box (7 + 7)
-straight into the arrays OSQP reads, ``n`` (7), and ``info = [ok, interior,
-m, |e_p|, |e_r|]``. ``ok`` is 1 only when every requirement above holds and
+Outputs: ``dq*`` (7), ``H``'s 28 values, ``g`` (7), the box (7 + 7), ``A``'s
+values and the damper bounds straight into the arrays OSQP reads, ``n`` (7),
+and ``info = [ok, interior, m, |e_p|, |e_r|]``. ``ok`` is 1 only when every requirement above holds and
 every figure is finite (``|x| < inf``); otherwise the caller runs the numpy
 path, so the kernel changes no result, only its cost (the tests compare the
 two on random states).
@@ -58,7 +64,8 @@ from famhri_rt.ik.config import DiffIKConfig
 
 _N = 7
 #: layout of the state input ``s``
-S_Q, S_DQ, S_QNOM, S_NPREV, S_P, S_R, S_V, S_W, S_SIZE = 0, 7, 14, 21, 28, 31, 40, 43, 46
+S_Q, S_DQ, S_QNOM, S_NPREV, S_P, S_R, S_V, S_W, S_COUNT, S_SIZE = 0, 7, 14, 21, 28, 31, 40, 43, 46, 47
+_INF = 1e30  # OSQP's infinity, as diff_ik writes it
 
 
 def _finite(x: ca.SX) -> ca.SX:
@@ -115,7 +122,7 @@ def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int,
     """The casadi function of one tick (module doc) for this configuration and QP layout."""
     Jw_in, p_in, R_in = ca.SX.sym("J_w", 6 * _N), ca.SX.sym("p", 3), ca.SX.sym("R", 9)
     s_in = ca.SX.sym("s", S_SIZE)
-    Ax_in, u_in = ca.SX.sym("A_x", nx * (1 + m)), ca.SX.sym("u", nx + m)
+    rate_in, dist_in = ca.SX.sym("rate", m * _N), ca.SX.sym("distance", m)
     Jw = ca.reshape(Jw_in, 6, _N)  # column-major, as Pinocchio stores it
     p, R = p_in, ca.reshape(R_in, 3, 3)
     q, dq_prev = s_in[S_Q:S_Q + _N], s_in[S_DQ:S_DQ + _N]
@@ -161,17 +168,32 @@ def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int,
     inside = 1
     for i in range(_N):
         inside = ca.logic_and(inside, ca.logic_and(lower[i] <= x[i], x[i] <= upper[i]))
-    cols = ca.reshape(Ax_in, 1 + m, nx).T  # row c: column c of A (CSC), its identity entry then the m damper rows
+    # damper rows: A's entries -J_n (0 for unused rows), bounds b(d) (inf for unused rows)
+    d_c = cfg.dampers
+    rho = d_c.xi / (d_c.d_influence - d_c.d_safe)
+    count, rows_ok = s_in[S_COUNT], 1
+    neg_rows, bounds_out = [], []
     for r in range(m):
-        inside = ca.logic_and(inside, ca.dot(x, cols[:_N, 1 + r]) <= u_in[nx + r])
+        used = r < count
+        rate_r, d_r = rate_in[r * _N:(r + 1) * _N], dist_in[r]
+        rows_ok = ca.logic_and(rows_ok, ca.logic_or(ca.logic_not(used),
+                                                    ca.logic_and(d_r < d_c.d_influence, _finite(ca.sum1(rate_r)))))
+        neg_rows.append(ca.if_else(used, -rate_r, ca.SX.zeros(_N)))
+        b_r = ca.if_else(used, rho * (d_r - d_c.d_safe), _INF)
+        bounds_out.append(b_r)
+        inside = ca.logic_and(inside, ca.dot(x, neg_rows[-1]) <= b_r)
+    cols = [ca.vertcat(1.0, *[neg_rows[r][c] for r in range(m)]) for c in range(_N)]
+    cols += [ca.vertcat(1.0, *([-1.0] * m))] * (nx - _N)  # the slack's column
     ep, er = ca.norm_2(e_p), ca.norm_2(e_r)
     total = ep + er + man + ca.sum1(minus_g) + ca.sum1(dq_prev) + ca.sum1(q) + ca.sum1(q_nom)
-    ok = ca.logic_and(ca.logic_and(far, nx_ns < 10.0), ca.logic_and(cos_theta > -0.9, _finite(total)))
+    ok = ca.logic_and(ca.logic_and(ca.logic_and(far, nx_ns < 10.0), rows_ok),
+                      ca.logic_and(cos_theta > -0.9, _finite(total)))
     Px = ca.vertcat(*[H[int(r), int(c)] for r, c in zip(h_rows, h_cols)])
     info = ca.vertcat(ok, inside, man, ep, er)
-    return ca.Function("diffik_step", [Jw_in, p_in, R_in, s_in, Ax_in, u_in],
-                       [x, Px, -minus_g, lower, upper, n, info],
-                       ["J_w", "p", "R", "s", "A_x", "u"], ["x", "Px", "g", "lower", "upper", "n", "info"])
+    return ca.Function("diffik_step", [Jw_in, p_in, R_in, s_in, rate_in, dist_in],
+                       [x, Px, -minus_g, lower, upper, ca.vertcat(*cols), ca.vertcat(*bounds_out), n, info],
+                       ["J_w", "p", "R", "s", "rate", "distance"],
+                       ["x", "Px", "g", "lower", "upper", "A_x", "u_rows", "n", "info"])
 
 
 def _flat(a: np.ndarray) -> np.ndarray:
@@ -186,19 +208,21 @@ def _flat(a: np.ndarray) -> np.ndarray:
 class StepKernel:
     """The bound function: ``state`` (46,) is written by the caller, then :meth:`__call__`.
 
-    ``inputs``: ``(J_w, p, R, A_x, u)`` read in place; ``outputs``: ``(Px, g, lower, upper)``
-    written in place (the QP's own arrays). :attr:`x`, :attr:`n` and :attr:`info` are the
-    kernel's own output arrays, overwritten by each call.
+    ``J_w, p, R`` and the rows' ``rate, distance`` are read in place; ``Px, g, lower, upper,
+    A_x, u_rows`` written in place (the QP's own arrays). :attr:`x`, :attr:`n` and :attr:`info`
+    are the kernel's own output arrays, overwritten by each call.
     """
 
-    def __init__(self, fn: ca.Function, J_w: np.ndarray, p: np.ndarray, R: np.ndarray, A_x: np.ndarray,
-                 u: np.ndarray, Px: np.ndarray, g: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> None:
+    def __init__(self, fn: ca.Function, J_w: np.ndarray, p: np.ndarray, R: np.ndarray, rate: np.ndarray,
+                 distance: np.ndarray, Px: np.ndarray, g: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                 A_x: np.ndarray, u_rows: np.ndarray) -> None:
         self.fn = fn
         self.state = np.zeros(S_SIZE)
         self.x, self.n, self.info = np.zeros(_N), np.zeros(_N), np.zeros(5)
         # keep every bound array alive: the buffer holds raw pointers into them
-        self._args = [_flat(J_w), _flat(p), _flat(R), self.state, _flat(A_x), _flat(u)]
-        self._res = [self.x, _flat(Px), _flat(g), _flat(lower), _flat(upper), self.n, self.info]
+        self._args = [_flat(J_w), _flat(p), _flat(R), self.state, _flat(rate), _flat(distance)]
+        self._res = [self.x, _flat(Px), _flat(g), _flat(lower), _flat(upper), _flat(A_x), _flat(u_rows), self.n,
+                     self.info]
         for arr, size in zip(self._args + self._res, [fn.nnz_in(i) for i in range(fn.n_in())]
                              + [fn.nnz_out(i) for i in range(fn.n_out())]):
             if arr.dtype != np.float64 or arr.size != size:

@@ -50,7 +50,15 @@ def test_kernel_equals_the_numpy_path_on_random_ticks(kin: PandaKinematics, rng:
         dq_prev = rng.uniform(-0.5, 0.5, size=7)
         ref = _ref(kin, q, rng, [1e-4, 1e-2, 0.2][t % 3])
         rows = _rows(rng, t % 4) if t % 2 else None
-        a = fast.step(q, dq_prev, ref, READY_Q, rows)
+        if rows is not None and t % 7 == 1:
+            rows.distance[0] = 0.15  # beyond the influence distance: the numpy path filters it out
+        if rows is not None and t % 11 == 3:
+            rows.rate[rows.count - 1, 2] = np.nan
+        fast_rows = rows
+        if rows is not None and t % 4 == 3:  # the QP's own buffer, read in place
+            fast.rows.rate[:], fast.rows.distance[:], fast.rows.count = rows.rate, rows.distance, rows.count
+            fast_rows = fast.rows
+        a = fast.step(q, dq_prev, ref, READY_Q, fast_rows)
         b = slow.step(q, dq_prev, ref, READY_Q, rows)
         assert fast.interior == slow.interior
         _same(a, b, fast.interior)
