@@ -72,6 +72,7 @@ import numpy as np
 from famhri_rt.collision.obstacles import Obstacle
 from famhri_rt.collision.posed import CapsulePoser, PosedCapsules
 from famhri_rt.collision.proxies import LinkProxy, srdf_disabled_pairs
+from famhri_rt.collision.row_kernel import RowKernel
 from famhri_rt.collision.segments import point_segment_distance_sq, segment_distance
 from famhri_rt.collision.witnesses import WitnessArrays, unit_normals
 from famhri_rt.ik.dampers import CollisionRow, DamperRows
@@ -222,6 +223,13 @@ class DistanceField:
         self._req = coal.DistanceRequest()  # signed distances (coal's default)
         self._req.enable_signed_distance = True
         self._xbuf = np.zeros((0, 6))
+        self._row_kernel: RowKernel | None = None
+        self._joint_of = np.append(self.poser.joint, 0).astype(float)  # index -1 (a static obstacle): 0 joints
+
+    def use_row_kernel(self, out: DamperRows) -> None:
+        """Compute :meth:`damper_rows` into ``out`` (the QP's buffer) with the compiled
+        :class:`~.row_kernel.RowKernel` from now on (same rows; the numpy path stays the fallback)."""
+        self._row_kernel = RowKernel(self.kin.data.J, out)
 
     # -- the per-tick path ------------------------------------------------------------------
 
@@ -380,6 +388,15 @@ class DistanceField:
         """
         k = min(w.count, max_rows, out.capacity)
         out.count = k
+        rk = self._row_kernel
+        if rk is not None and out is rk.out and w.capacity >= rk.m:
+            if w.p_robot is not rk.bound_to:
+                rk.bind(w.p_robot, w.p_other, w.distance)
+            m = rk.m
+            np.take(self._joint_of, w.robot[:m], out=rk.j_robot)
+            np.take(self._joint_of, w.other[:m], out=rk.j_other)
+            if rk(k):
+                return out
         if k == 0:
             return out
         if self._xbuf.shape[0] < k:

@@ -68,6 +68,8 @@ class Controller:
         self.ik = DiffIK(kin, cfg.diffik)
         self.field = DistanceField(kin, panda_proxies(), cfg.diffik.dampers.d_influence)
         self._rows = self.ik.rows  # the QP's own buffer: its kernel reads the rows in place
+        if self.ik.kernel is not None:
+            self.field.use_row_kernel(self._rows)  # the rows computed in place, read in place
         self._v_max = min(cfg.speed_factor * cfg.motion.v_max, cfg.arm.cartesian.v_max)  # m/s, FLT505's bound
         self._tcp_p = kin.data.oMf[kin.tcp_id].translation  # live view
         self.obstacles: list[Obstacle] = []

@@ -131,22 +131,48 @@ def test_advanced_bounds_miss_no_pair_along_a_moving_arm(rng: np.random.Generato
     assert kinds >= {"self", "object"}
 
 
-def test_damper_rows_equal_the_point_jacobian_rows(rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("kernel", [False, True])
+def test_damper_rows_equal_the_point_jacobian_rows(rng: np.random.Generator, kernel: bool) -> None:
+    """Both the numpy path and the compiled row kernel (into the buffer it is bound to)."""
     kin = PandaKinematics()
     field = DistanceField(kin, panda_proxies())
+    out = DamperRows.empty(5)
+    if kernel:
+        field.use_row_kernel(out)
     obs = _scene(rng)
-    seen_self = False
+    seen_self, counts = False, set()
     for _ in range(60):
         kin.update(np.clip(READY_Q + rng.normal(0.0, 0.6, 7), kin.q_min, kin.q_max))
         ws = field.witnesses(obs, 0.04)
         seen_self |= any(w.other_frame is not None for w in ws)
         reference = sorted(field.rows(ws), key=lambda r: r.distance)[:5]
-        rows = field.damper_rows(field.arrays, 5, DamperRows.empty(5))
+        rows = field.damper_rows(field.arrays, 5, out)
         assert rows.count == len(reference)
+        counts.add(rows.count)
         for k, r in enumerate(reference):
             assert rows.distance[k] == r.distance
             np.testing.assert_allclose(rows.rate[k], r.distance_rate_row(), atol=1e-12)
-    assert seen_self
+    assert seen_self and len(counts) > 2
+
+
+def test_row_kernel_hands_touching_witnesses_to_the_numpy_path() -> None:
+    """Coinciding witness points: the normal comes from the centres (numpy path), in both."""
+    kin = PandaKinematics()
+    kin.update(READY_Q)
+    fields = [DistanceField(kin, panda_proxies()) for _ in range(2)]
+    outs = [DamperRows.empty(4), DamperRows.empty(4)]
+    fields[1].use_row_kernel(outs[1])
+    for field, out in zip(fields, outs):
+        w = field.arrays
+        w.clear()
+        p = kin.tcp_pose(READY_Q).translation
+        w.add(0.0, p.copy(), p.copy(), 9, -1, "o", p + np.array([0.0, 0.0, -0.1]))
+        w.add(0.01, p.copy(), p + np.array([0.0, 0.0, -0.01]), 3, -1, "o", p)
+        w.flush()
+        field.damper_rows(w, 4, out)
+    assert outs[0].count == outs[1].count == 2
+    np.testing.assert_allclose(outs[1].rate[:2], outs[0].rate[:2], atol=1e-12)
+    assert np.abs(outs[1].rate[0]).max() > 0.0
 
 
 def test_joint_placement_view_follows_pinocchio(rng: np.random.Generator) -> None:
