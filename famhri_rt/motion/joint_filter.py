@@ -30,7 +30,10 @@ finiteness check). It is tried first with the third row replaced by ``|dq_qp| <=
 ``|a| <= a_max`` the stopping velocity is at most ``|dq_qp| + a_max^2 / (2 j)``,
 so passing that test implies passing the exact one, and the stopping velocity
 is only computed when the arm moves within ``a_max^2 / (2 j)`` (0.02-0.06
-rad/s) of its velocity bound.
+rad/s) of its velocity bound. By default the exact test and the pass-through
+step run compiled (:mod:`~famhri_rt.motion.filter_kernel`: one call on the
+packed state instead of a dozen numpy calls); ``use_kernel=False`` keeps the
+numpy test, and both give the same commands.
 """
 
 from __future__ import annotations
@@ -41,6 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 import ruckig
 
+from famhri_rt.motion.filter_kernel import FilterKernel
 from famhri_rt.motion.joint_limits import ScaledJointLimits
 
 
@@ -56,7 +60,8 @@ class JointCommandState:
 class JointFilter:
     """7-DoF jerk limiter; one :meth:`step` per control period ``dt`` (s)."""
 
-    def __init__(self, q0: np.ndarray, dt: float = 0.001, limits: ScaledJointLimits | None = None) -> None:
+    def __init__(self, q0: np.ndarray, dt: float = 0.001, limits: ScaledJointLimits | None = None,
+                 use_kernel: bool = True) -> None:
         self.dt, self.limits = dt, limits or ScaledJointLimits()
         n = len(q0)
         self._otg = ruckig.Ruckig(n, dt)
@@ -76,6 +81,7 @@ class JointFilter:
         self._within = np.zeros((3, n), dtype=bool)
         self._bound = np.stack([self._amax, self._jdt, self._vmax])
         self._bound_safe = np.stack([self._amax, self._jdt, self._vmax - self._amax**2 / self._two_j - 1e-9])
+        self._kernel = FilterKernel(dt, self._vmax, self._amax, self._jmax) if use_kernel else None
         self.reset(q0)
 
     def reset(self, q: np.ndarray, dq: np.ndarray | None = None, ddq: np.ndarray | None = None) -> None:
@@ -92,6 +98,16 @@ class JointFilter:
 
     def step(self, dq_target: np.ndarray) -> JointCommandState:
         """The next commanded state, as close to ``dq_target`` (rad/s) as the bounds allow."""
+        kern = self._kernel
+        if kern is not None:  # the same test and pass-through step, compiled (filter_kernel)
+            s, n = self.state, self._n
+            np.concatenate((s.q, s.dq, s.ddq, dq_target), out=kern.x)
+            if kern():
+                self.active, self.result = False, ruckig.Result.Working
+                new = kern.out[:3 * n].copy()  # the state's three arrays: views of one fresh copy
+                self.state = JointCommandState(new[:n], new[n:2 * n], new[2 * n:])
+                return self.state
+            return self._ruckig_step(s, dq_target)
         s, vmax, x, y = self.state, self._vmax, self._x, self._abs
         a = np.subtract(dq_target, s.dq, out=x[0])
         a /= self.dt
@@ -112,6 +128,11 @@ class JointFilter:
             self.state = JointCommandState(s.q + (s.dq + dq_target) * self._half_dt, np.array(dq_target, dtype=float),
                                            a.copy())
             return self.state
+        return self._ruckig_step(s, dq_target)
+
+    def _ruckig_step(self, s: JointCommandState, dq_target: np.ndarray) -> JointCommandState:
+        """One period of Ruckig in velocity control toward ``dq_target`` (clipped to the bound)."""
+        vmax = self._vmax
         self.active = True
         if math.isfinite(sum(dq_target.tolist())):
             target = np.minimum(np.maximum(dq_target, -vmax), vmax)  # clip to +-vmax

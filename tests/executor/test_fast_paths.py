@@ -273,11 +273,12 @@ def test_scene_obstacles_reuse_what_did_not_move(rng: np.random.Generator) -> No
     assert len(scene_obstacles(_scene_of(moved[1:]), previous=second)) == len(moved)  # one object fewer
 
 
-def test_filter_pass_through_test_equals_the_exact_test(rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("kernel", [False, True])
+def test_filter_pass_through_test_equals_the_exact_test(rng: np.random.Generator, kernel: bool) -> None:
     """The cheaper first test (|dq| <= v_safe) never passes a command the stopping-velocity test rejects,
-    and the filter passes exactly the commands the exact test accepts."""
+    and the filter passes exactly the commands the exact test accepts (numpy test and compiled kernel)."""
     lim = ScaledJointLimits()
-    f = JointFilter(READY_Q, DT := 0.001, lim)
+    f = JointFilter(READY_Q, DT := 0.001, lim, use_kernel=kernel)
     vmax, amax, jmax = lim.dq_max, lim.ddq_max, lim.dddq_max
     passed = rejected = 0
     for _ in range(3000):
@@ -295,3 +296,21 @@ def test_filter_pass_through_test_equals_the_exact_test(rng: np.random.Generator
         passed += exact
         rejected += not exact
     assert passed > 100 and rejected > 100
+
+
+def test_filter_kernel_gives_the_numpy_commands(rng: np.random.Generator) -> None:
+    """Along random targets (pass-through and Ruckig ticks, a NaN), both filters command the same states."""
+    fast, slow = JointFilter(READY_Q, 0.001), JointFilter(READY_Q, 0.001, use_kernel=False)
+    assert fast._kernel is not None and slow._kernel is None
+    active = 0
+    for k in range(2000):
+        jerk = rng.normal(0.0, 1.0, 7) * slow.limits.dddq_max * 0.001 * (0.6 if k % 5 else 3.0)
+        target = slow.state.dq + 0.001 * (slow.state.ddq + jerk)
+        if k == 1000:
+            target[3] = np.nan
+        a, b = fast.step(target), slow.step(target)
+        assert fast.active == slow.active and fast.result == slow.result
+        active += slow.active
+        for x, y in ((a.q, b.q), (a.dq, b.dq), (a.ddq, b.ddq)):
+            np.testing.assert_allclose(x, y, rtol=0.0, atol=1e-12)
+    assert 100 < active < 1900
