@@ -72,6 +72,7 @@ import numpy as np
 from famhri_rt.collision.obstacles import Obstacle
 from famhri_rt.collision.posed import CapsulePoser, PosedCapsules
 from famhri_rt.collision.proxies import LinkProxy, srdf_disabled_pairs
+from famhri_rt.collision.pose_kernel import PoseKernel, build_pose_function
 from famhri_rt.collision.row_kernel import RowKernel
 from famhri_rt.collision.segments import point_segment_distance_sq, segment_distance
 from famhri_rt.collision.witnesses import WitnessArrays, unit_normals
@@ -224,7 +225,20 @@ class DistanceField:
         self._req.enable_signed_distance = True
         self._xbuf = np.zeros((0, 6))
         self._row_kernel: RowKernel | None = None
+        self._pose_kernel = self._make_pose_kernel()
         self._joint_of = np.append(self.poser.joint, 0).astype(float)  # index -1 (a static obstacle): 0 joints
+
+    def _make_pose_kernel(self) -> PoseKernel | None:
+        """The compiled poses and motions (:mod:`~.pose_kernel`) on ``data.oMi`` in place, when its layout allows."""
+        poser = self.poser
+        G = poser._G
+        if G is None:
+            return None
+        flat = G.reshape(-1)
+        if not np.shares_memory(flat, G):
+            return None
+        fn = build_pose_function(poser._P0, poser.joint, poser._sign, poser._ey, len(self.kin.data.oMi))
+        return PoseKernel(fn, flat, self._prev_ends, poser._points, self._m_caps)
 
     def use_row_kernel(self, out: DamperRows) -> None:
         """Compute :meth:`damper_rows` into ``out`` (the QP's buffer) with the compiled
@@ -321,7 +335,11 @@ class DistanceField:
         ``kin.update``, into :attr:`arrays` (overwritten by the next call); obstacles whose
         id is in ``exclude`` (held object, target on the final approach) are skipped."""
         poser, infl, shapes, T = self.poser, self.influence, self._shapes, self._T
-        poser.pose_into(gripper_width)
+        pk = self._pose_kernel
+        if pk is not None:
+            pk(gripper_width)  # the poses, and each capsule's motion m since the last call
+        else:
+            poser.pose_into(gripper_width)
         ends, motion = poser._ends, self._motion
         pairs = self._pairs
         if self._fresh:
@@ -332,11 +350,12 @@ class DistanceField:
             pairs = None
         else:
             # m = max(|da|, |db|) per capsule, then L -= m_a + m_b per pair (module doc)
-            delta = np.subtract(ends, self._prev_ends, out=self._delta)
-            np.square(delta, out=delta)
-            np.dot(self._delta_rows, self._ones3, out=self._d2_rows)  # |da|^2, |db|^2: the row sums
-            np.maximum(self._d2_a, self._d2_b, out=self._m_caps)
-            np.sqrt(self._m_caps, out=self._m_caps)
+            if pk is None:
+                delta = np.subtract(ends, self._prev_ends, out=self._delta)
+                np.square(delta, out=delta)
+                np.dot(self._delta_rows, self._ones3, out=self._d2_rows)  # |da|^2, |db|^2: the row sums
+                np.maximum(self._d2_a, self._d2_b, out=self._m_caps)
+                np.sqrt(self._m_caps, out=self._m_caps)
             if pairs is not None:
                 pairs.bound -= motion.take(pairs.robot) + motion.take(pairs.other)
         self._prev_ends[:] = ends

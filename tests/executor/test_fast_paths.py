@@ -314,3 +314,23 @@ def test_filter_kernel_gives_the_numpy_commands(rng: np.random.Generator) -> Non
         for x, y in ((a.q, b.q), (a.dq, b.dq), (a.ddq, b.ddq)):
             np.testing.assert_allclose(x, y, rtol=0.0, atol=1e-12)
     assert 100 < active < 1900
+
+
+def test_pose_kernel_gives_the_numpy_poses_motions_and_witnesses(rng: np.random.Generator) -> None:
+    """The compiled poses and motions of the distance field against the poser's product and numpy's motions."""
+    kin = PandaKinematics()
+    fast, slow = DistanceField(kin, panda_proxies()), DistanceField(kin, panda_proxies())
+    assert fast._pose_kernel is not None
+    slow._pose_kernel = None
+    obs = _scene(rng)
+    q0, q1 = READY_Q, np.clip(READY_Q + rng.normal(0.0, 0.6, 7), kin.q_min, kin.q_max)
+    for k, s in enumerate(np.linspace(0.0, 1.0, 80)):
+        kin.update(q0 + s * (q1 - q0))
+        width = 0.08 * abs(np.sin(k / 7.0))
+        a, b = fast.measure(obs, width), slow.measure(obs, width)
+        np.testing.assert_allclose(fast.poser._points, slow.poser._points, rtol=0.0, atol=1e-14)
+        if k:  # (the first call has no previous pose: its motion is not used)
+            np.testing.assert_allclose(fast._m_caps, slow._m_caps, rtol=0.0, atol=1e-14)
+        assert a.count == b.count
+        np.testing.assert_allclose(a.distance[:a.count], b.distance[:b.count], rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(fast._pairs.bound, slow._pairs.bound, rtol=0.0, atol=1e-12)
