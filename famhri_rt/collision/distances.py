@@ -226,6 +226,9 @@ class DistanceField:
         self._xbuf = np.zeros((0, 6))
         self._row_kernel: RowKernel | None = None
         self._pose_kernel = self._make_pose_kernel()
+        # per capsule, live views of its FCL frame's rotation and origin in the poser's buffer
+        self._rot_views = [self.poser._frames_T[i].T for i in range(n)]
+        self._centre_views = [self.poser.centre[i] for i in range(n)]
         self._joint_of = np.append(self.poser.joint, 0).astype(float)  # index -1 (a static obstacle): 0 joints
 
     def _make_pose_kernel(self) -> PoseKernel | None:
@@ -366,13 +369,16 @@ class DistanceField:
         res, req, dist, tol = self._res, self._req, coal.distance, FCL_TOLERANCE
         placed = 0
         centre, bound, names = poser.centre, pairs.bound, poser.names
+        rot, ctr, stage = self._rot_views, self._centre_views, out._staged.append
         for k in (bound < infl).nonzero()[0].tolist():
             i, j, ob = pairs.robot_list[k], pairs.other_list[k], pairs.obstacles[k]
-            if not placed >> i & 1:
-                poser.place_transform(T[i], i)
+            if not placed >> i & 1:  # CapsulePoser.place_transform, on views made once
+                T[i].setRotation(rot[i])
+                T[i].setTranslation(ctr[i])
                 placed |= 1 << i
             if j >= 0 and not placed >> j & 1:
-                poser.place_transform(T[j], j)
+                T[j].setRotation(rot[j])
+                T[j].setTranslation(ctr[j])
                 placed |= 1 << j
             res.clear()
             if ob is None:
@@ -382,10 +388,10 @@ class DistanceField:
             bound[k] = d - tol
             if d < infl:
                 p_robot, p_other = res.getNearestPoint1(), res.getNearestPoint2()
-                if ob is None:
-                    out.add(d, p_robot, p_other, i, j, names[j], centre[j].copy())
+                if ob is None:  # WitnessArrays.add
+                    stage((d, p_robot, p_other, i, j, names[j], centre[j].copy()))
                 else:
-                    out.add(d, p_robot, p_other, i, -1, ob.id, ob.centre)
+                    stage((d, p_robot, p_other, i, -1, ob.id, ob.centre))
         out.flush()
         return out
 
@@ -408,6 +414,8 @@ class DistanceField:
         k = min(w.count, max_rows, out.capacity)
         out.count = k
         rk = self._row_kernel
+        if k == 0:  # (rows past ``count`` are never read)
+            return out
         if rk is not None and out is rk.out and w.capacity >= rk.m:
             if w.p_robot is not rk.bound_to:
                 rk.bind(w.p_robot, w.p_other, w.distance)
@@ -416,8 +424,6 @@ class DistanceField:
             np.take(self._joint_of, w.other[:m], out=rk.j_other)
             if rk(k):
                 return out
-        if k == 0:
-            return out
         if self._xbuf.shape[0] < k:
             self._xbuf = np.zeros((k, 6))
         # the witnesses are sorted, closest first

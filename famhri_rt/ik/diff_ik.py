@@ -75,8 +75,7 @@ from famhri_rt.ik.compiled import compiled
 from famhri_rt.ik.config import DiffIKConfig
 from famhri_rt.ik.dampers import CollisionRow, DamperRows, active_rows, damper_bound
 from famhri_rt.ik.qp_status import DiffIKStatus, status_from_osqp
-from famhri_rt.ik.step_kernel import (S_COUNT, S_DQ, S_NPREV, S_P, S_Q, S_QNOM, S_W, StepKernel,
-                                      build_step_function)
+from famhri_rt.ik.step_kernel import S_COUNT, StepKernel, build_step_function
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.motion.state import CartesianState
 
@@ -194,8 +193,7 @@ class DiffIK:
                                      self.rows.distance, self._Px28, self._qv7, self._l7, self._u7, self._Ax,
                                      self._u[self._nx:])
             self._ks = self.kernel.state
-            self._k_views = (self._ks[S_Q:S_Q + _N], self._ks[S_DQ:S_DQ + _N], self._ks[S_QNOM:S_QNOM + _N],
-                             self._ks[S_NPREV:S_NPREV + _N], self._ks[S_P:S_W + 3])
+            self._k_in = self._ks[:S_COUNT]  # q, dq_prev, q_nom, n_prev, p_ref, R_ref, v_ref, w_ref in this order
 
     @staticmethod
     def _pattern(M: sparse.csc_matrix) -> tuple[np.ndarray, np.ndarray]:
@@ -291,12 +289,7 @@ class DiffIK:
             rows.rate[:n_rows], rows.distance[:n_rows] = collisions.rate[:n_rows], collisions.distance[:n_rows]
         self._ks[S_COUNT] = n_rows
         self.kin.update(q)  # the kernel reads data.J and the TCP pose in place
-        kq, kdq, knom, kn, kref = self._k_views
-        kq[:] = q
-        kdq[:] = dq_prev
-        knom[:] = q_nom
-        kn[:] = self._n_prev
-        np.concatenate((ref.p, ref.R.reshape(9), ref.v, ref.w), out=kref)
+        np.concatenate((q, dq_prev, q_nom, self._n_prev, ref.p, ref.R.reshape(9), ref.v, ref.w), out=self._k_in)
         kern()  # also writes every damper row of A's values and u
         ok, inside, man, ep, er = kern.info.tolist()
         if not ok:
