@@ -169,6 +169,7 @@ class DiffIK:
         self._minus_g = self._G[:_N, _N]
         self._H7 = self._G[:_N, :_N]  # H once lambda^2 is on the diagonal (the Gram block of the rows)
         self.interior = False  # whether the last step's solution came from the interior fast path
+        self.active_set = False  # whether it came from the kernel's box active set (no OSQP either)
         self._e_p = np.zeros(3)
         self._R_err = np.zeros((3, 3))
         self._dq_nom = np.zeros(_N)
@@ -290,8 +291,9 @@ class DiffIK:
         self._ks[S_COUNT] = n_rows
         self.kin.update(q)  # the kernel reads data.J and the TCP pose in place
         np.concatenate((q, dq_prev, q_nom, self._n_prev, ref.p, ref.R.reshape(9), ref.v, ref.w), out=self._k_in)
+        self.active_set = False
         kern()  # also writes every damper row of A's values and u
-        ok, inside, man, ep, er = kern.info.tolist()
+        ok, inside, man, ep, er, box = kern.info.tolist()
         if not ok:
             self._n_rows = m  # the numpy path rewrites (or zeroes) every row the kernel wrote
             return self._step_numpy(q, dq_prev, ref, q_nom, collisions)
@@ -305,6 +307,9 @@ class DiffIK:
             self.interior = True
             return DiffIKResult(kern.x.copy(), DiffIKStatus.SOLVED, ep, er, 0.0, False, n_rows)
         self.interior = False
+        if box:  # the box QP's KKT point, which satisfies every damper row with s = 0 (step_kernel)
+            self.active_set = True
+            return DiffIKResult(kern.x_box.copy(), DiffIKStatus.SOLVED, ep, er, 0.0, False, n_rows)
         return self._osqp_result(dq_prev, ep, er, False, n_rows)  # P's values and q written by the kernel
 
     def _step_numpy(self, q: np.ndarray, dq_prev: np.ndarray, ref: CartesianState, q_nom: np.ndarray,

@@ -46,9 +46,19 @@ The graph computes, as the module doc of :mod:`~famhri_rt.ik.diff_ik` states:
   gives NaN, which fails every test), and whether ``dq*`` satisfies the box
   and every damper row (``-J_n dq* <= b(d)``).
 
-Outputs: ``dq*`` (7), ``H``'s 28 values, ``g`` (7), the box (7 + 7), ``A``'s
+When ``dq*`` leaves the box, a primal-dual active set on the box alone
+(:func:`_box_active_set`, ``BOX_ITERATIONS`` unrolled steps, each a masked
+Cholesky solve of the free block) gives ``dq_box`` and whether its KKT
+conditions hold: primal feasibility, and multipliers of the right sign
+(``(H dq + g)_i >= 0`` at a lower bound, ``<= 0`` at an upper one). If they
+hold and ``dq_box`` also satisfies every damper row with ``s = 0``, then
+``(dq_box, 0)`` is the full QP's unique solution: it minimises a relaxation
+(the box QP, plus ``rho s^2`` minimised at ``s = 0``) and is feasible for the
+full problem. Then OSQP is not called either; otherwise it is, as before.
+
+Outputs: ``[dq*, dq_box]`` (14), ``H``'s 28 values, ``g`` (7), the box (7 + 7), ``A``'s
 values and the damper bounds straight into the arrays OSQP reads, ``n`` (7),
-and ``info = [ok, interior, m, |e_p|, |e_r|]``. ``ok`` is 1 only when every requirement above holds and
+and ``info = [ok, interior, m, |e_p|, |e_r|, box]``. ``ok`` is 1 only when every requirement above holds and
 every figure is finite (``|x| < inf``); otherwise the caller runs the numpy
 path, so the kernel changes no result, only its cost (the tests compare the
 two on random states).
@@ -66,6 +76,7 @@ _N = 7
 #: layout of the state input ``s``
 S_Q, S_DQ, S_QNOM, S_NPREV, S_P, S_R, S_V, S_W, S_COUNT, S_SIZE = 0, 7, 14, 21, 28, 31, 40, 43, 46, 47
 _INF = 1e30  # OSQP's infinity, as diff_ik writes it
+BOX_ITERATIONS = 3  # active-set iterations unrolled in the graph
 
 
 def _finite(x: ca.SX) -> ca.SX:
@@ -117,6 +128,45 @@ def _log3(Re: ca.SX) -> tuple[ca.SX, ca.SX]:
     return theta / ca.fmax(sn, 1e-300) * s, c  # s = 0 gives 0 either way
 
 
+def _box_active_set(H: ca.SX, g: ca.SX, x0: ca.SX, lower: ca.SX, upper: ca.SX,
+                     iterations: int) -> tuple[ca.SX, ca.SX]:
+    """The minimiser of ``1/2 x^T H x + g^T x`` on the box ``[lower, upper]`` by a primal-dual active
+    set, unrolled ``iterations`` times from the unconstrained ``x0``, and 1 when its KKT conditions
+    hold (then it is the box QP's unique solution), else 0.
+
+    Each iteration fixes at a bound every variable beyond it or held there with a multiplier of the
+    right sign (``grad_i = (H x + g)_i >= 0`` at a lower bound, ``<= 0`` at an upper one), frees the
+    others, and solves the free block ``H_FF x_F = -(g_F + H_FA x_A)`` (a masked 7x7 Cholesky).
+    """
+    n = H.shape[0]
+    x, at_lo, at_hi = x0, [ca.SX(0)] * n, [ca.SX(0)] * n
+    for _ in range(iterations):
+        grad = ca.mtimes(H, x) + g
+        for i in range(n):
+            keep_lo = ca.logic_and(at_lo[i], grad[i] >= 0)
+            keep_hi = ca.logic_and(at_hi[i], grad[i] <= 0)
+            new_lo = ca.logic_or(keep_lo, ca.logic_and(ca.logic_not(at_lo[i]), x[i] < lower[i]))
+            new_hi = ca.logic_or(keep_hi, ca.logic_and(ca.logic_not(at_hi[i]), x[i] > upper[i]))
+            at_lo[i], at_hi[i] = new_lo, ca.logic_and(new_hi, ca.logic_not(new_lo))
+        fixed = [ca.logic_or(at_lo[i], at_hi[i]) for i in range(n)]
+        xa = [ca.if_else(at_lo[i], lower[i], ca.if_else(at_hi[i], upper[i], 0.0)) for i in range(n)]
+        Hm = ca.SX(n, n)
+        rhs = []
+        for i in range(n):
+            for j in range(n):
+                Hm[i, j] = ca.if_else(fixed[i], 1.0 if i == j else 0.0, ca.if_else(fixed[j], 0.0, H[i, j]))
+            coupling = sum((ca.if_else(fixed[j], H[i, j] * xa[j], 0.0) for j in range(n)), ca.SX(0.0))
+            rhs.append(ca.if_else(fixed[i], xa[i], -(g[i] + coupling)))
+        x = _cholesky_solve(Hm, ca.vertcat(*rhs))
+    grad = ca.mtimes(H, x) + g
+    ok = 1
+    for i in range(n):
+        free = ca.logic_not(ca.logic_or(at_lo[i], at_hi[i]))
+        ok = ca.logic_and(ok, ca.logic_and(lower[i] <= x[i], x[i] <= upper[i]))
+        ok = ca.logic_and(ok, ca.logic_or(free, ca.if_else(at_lo[i], grad[i] >= 0, grad[i] <= 0)))
+    return x, ok
+
+
 def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int, m: int,
                         h_rows: np.ndarray, h_cols: np.ndarray) -> ca.Function:
     """The casadi function of one tick (module doc) for this configuration and QP layout."""
@@ -165,6 +215,7 @@ def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int,
     upper = ca.vertcat(*[_vmin(dq_prev[i] + step[i], v[i]) for i in range(_N)])
     lower = ca.vertcat(*[_vmax(dq_prev[i] - step[i], -v[i]) for i in range(_N)])
     x = _cholesky_solve(H, minus_g)
+    x_box, box_ok = _box_active_set(H, -minus_g, x, lower, upper, BOX_ITERATIONS)
     inside = 1
     for i in range(_N):
         inside = ca.logic_and(inside, ca.logic_and(lower[i] <= x[i], x[i] <= upper[i]))
@@ -182,6 +233,7 @@ def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int,
         b_r = ca.if_else(used, rho * (d_r - d_c.d_safe), _INF)
         bounds_out.append(b_r)
         inside = ca.logic_and(inside, ca.dot(x, neg_rows[-1]) <= b_r)
+        box_ok = ca.logic_and(box_ok, ca.dot(x_box, neg_rows[-1]) <= b_r)
     cols = [ca.vertcat(1.0, *[neg_rows[r][c] for r in range(m)]) for c in range(_N)]
     cols += [ca.vertcat(1.0, *([-1.0] * m))] * (nx - _N)  # the slack's column
     ep, er = ca.norm_2(e_p), ca.norm_2(e_r)
@@ -189,9 +241,10 @@ def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int,
     ok = ca.logic_and(ca.logic_and(ca.logic_and(far, nx_ns < 10.0), rows_ok),
                       ca.logic_and(cos_theta > -0.9, _finite(total)))
     Px = ca.vertcat(*[H[int(r), int(c)] for r, c in zip(h_rows, h_cols)])
-    info = ca.vertcat(ok, inside, man, ep, er)
+    info = ca.vertcat(ok, inside, man, ep, er, box_ok)
     return ca.Function("diffik_step", [Jw_in, p_in, R_in, s_in, rate_in, dist_in],
-                       [x, Px, -minus_g, lower, upper, ca.vertcat(*cols), ca.vertcat(*bounds_out), n, info],
+                       [ca.vertcat(x, x_box), Px, -minus_g, lower, upper, ca.vertcat(*cols), ca.vertcat(*bounds_out),
+                        n, info],
                        ["J_w", "p", "R", "s", "rate", "distance"],
                        ["x", "Px", "g", "lower", "upper", "A_x", "u_rows", "n", "info"])
 
@@ -218,10 +271,11 @@ class StepKernel:
                  A_x: np.ndarray, u_rows: np.ndarray) -> None:
         self.fn = fn
         self.state = np.zeros(S_SIZE)
-        self.x, self.n, self.info = np.zeros(_N), np.zeros(_N), np.zeros(5)
+        self.xs, self.n, self.info = np.zeros(2 * _N), np.zeros(_N), np.zeros(6)
+        self.x, self.x_box = self.xs[:_N], self.xs[_N:]
         # keep every bound array alive: the buffer holds raw pointers into them
         self._args = [_flat(J_w), _flat(p), _flat(R), self.state, _flat(rate), _flat(distance)]
-        self._res = [self.x, _flat(Px), _flat(g), _flat(lower), _flat(upper), _flat(A_x), _flat(u_rows), self.n,
+        self._res = [self.xs, _flat(Px), _flat(g), _flat(lower), _flat(upper), _flat(A_x), _flat(u_rows), self.n,
                      self.info]
         for arr, size in zip(self._args + self._res, [fn.nnz_in(i) for i in range(fn.n_in())]
                              + [fn.nnz_out(i) for i in range(fn.n_out())]):

@@ -44,7 +44,7 @@ def _same(a, b, interior: bool = True) -> None:  # type: ignore[no-untyped-def]
 
 def test_kernel_equals_the_numpy_path_on_random_ticks(kin: PandaKinematics, rng: np.random.Generator) -> None:
     fast, slow = _pair(kin)
-    used = {"interior": 0, "osqp": 0, "numpy": 0}
+    used = {"interior": 0, "box": 0, "osqp": 0, "numpy": 0}
     for t in range(400):
         q = READY_Q + 0.4 * rng.normal(size=7)
         dq_prev = rng.uniform(-0.5, 0.5, size=7)
@@ -64,8 +64,8 @@ def test_kernel_equals_the_numpy_path_on_random_ticks(kin: PandaKinematics, rng:
         _same(a, b, fast.interior)
         assert abs(fast.manipulability - slow.manipulability) < 1e-10
         fast_ok = bool(fast.kernel.info[0])  # type: ignore[union-attr]
-        used["numpy" if not fast_ok else ("interior" if fast.interior else "osqp")] += 1
-    assert used["osqp"] > 0 and used["numpy"] > 0, used
+        used["numpy" if not fast_ok else ("interior" if fast.interior else "box" if fast.active_set else "osqp")] += 1
+    assert used["osqp"] > 0 and used["numpy"] > 0 and used["box"] > 0, used
 
 
 def test_kernel_equals_the_numpy_path_along_a_tracked_circle(kin: PandaKinematics) -> None:
@@ -73,13 +73,14 @@ def test_kernel_equals_the_numpy_path_along_a_tracked_circle(kin: PandaKinematic
     M = kin.tcp_pose(READY_Q)
     ref = CircleReference(M.translation, M.rotation, radius=0.05, speed=0.25, dt=0.001)
     filt = JointFilter(READY_Q, 0.001)
-    q, dq, interior = READY_Q.copy(), np.zeros(7), 0
+    q, dq, interior, box = READY_Q.copy(), np.zeros(7), 0, 0
     for _ in range(1500):
         a = fast.step(q, dq, ref.state, READY_Q)
         b = slow.step(q, dq, ref.state, READY_Q)
         assert fast.interior == slow.interior
         _same(a, b, fast.interior)
         interior += fast.interior and bool(fast.kernel.info[0])  # type: ignore[union-attr]
+        box += fast.active_set
         ref.step()
         cmd = filt.step(b.dq)
         q, dq = cmd.q, cmd.dq
