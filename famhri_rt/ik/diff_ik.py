@@ -75,6 +75,7 @@ from famhri_rt.ik.compiled import compiled
 from famhri_rt.ik.config import DiffIKConfig
 from famhri_rt.ik.dampers import CollisionRow, DamperRows, active_rows, damper_bound
 from famhri_rt.ik.qp_status import DiffIKStatus, status_from_osqp
+from famhri_rt.ik.row_qp_kernel import RowQPKernel
 from famhri_rt.ik.step_kernel import S_COUNT, StepKernel, build_step_function
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.motion.state import CartesianState
@@ -194,6 +195,9 @@ class DiffIK:
                                      self.rows.distance, self._Px28, self._qv7, self._l7, self._u7, self._Ax,
                                      self._u[self._nx:])
             self._ks = self.kernel.state
+            self.row_qp = RowQPKernel(self._nx, m, *self._h_idx,
+                                      [self._Px28, self._qv7, self._l7, self._u7, self._Ax, self._u[self._nx:],
+                                       self.kernel.x_box], c.slack_weight)
             self._k_in = self._ks[:S_COUNT]  # q, dq_prev, q_nom, n_prev, p_ref, R_ref, v_ref, w_ref in this order
 
     @staticmethod
@@ -310,6 +314,11 @@ class DiffIK:
         if box:  # the box QP's KKT point, which satisfies every damper row with s = 0 (step_kernel)
             self.active_set = True
             return DiffIKResult(kern.x_box.copy(), DiffIKStatus.SOLVED, ep, er, 0.0, False, n_rows)
+        if n_rows:  # binding damper rows: their active set, on the kernel's outputs (row_qp_kernel)
+            qp_ok, slack = self.row_qp()
+            if qp_ok:
+                self.active_set = True
+                return DiffIKResult(self.row_qp.x.copy(), DiffIKStatus.SOLVED, ep, er, slack, False, n_rows)
         return self._osqp_result(dq_prev, ep, er, False, n_rows)  # P's values and q written by the kernel
 
     def _step_numpy(self, q: np.ndarray, dq_prev: np.ndarray, ref: CartesianState, q_nom: np.ndarray,

@@ -47,7 +47,7 @@ The graph computes, as the module doc of :mod:`~famhri_rt.ik.diff_ik` states:
   and every damper row (``-J_n dq* <= b(d)``).
 
 When ``dq*`` leaves the box, a primal-dual active set on the box alone
-(:func:`_box_active_set`, ``BOX_ITERATIONS`` unrolled steps, each a masked
+(:func:`~famhri_rt.ik.active_set.box_active_set`, ``BOX_ITERATIONS`` unrolled steps, each a masked
 Cholesky solve of the free block) gives ``dq_box`` and whether its KKT
 conditions hold: primal feasibility, and multipliers of the right sign
 (``(H dq + g)_i >= 0`` at a lower bound, ``<= 0`` at an upper one). If they
@@ -70,13 +70,14 @@ import casadi as ca
 import numpy as np
 
 from famhri_rt.ik.bounds import JointVelocityBounds
+from famhri_rt.ik.active_set import box_active_set, cholesky_solve
 from famhri_rt.ik.config import DiffIKConfig
 
 _N = 7
 #: layout of the state input ``s``
 S_Q, S_DQ, S_QNOM, S_NPREV, S_P, S_R, S_V, S_W, S_COUNT, S_SIZE = 0, 7, 14, 21, 28, 31, 40, 43, 46, 47
 _INF = 1e30  # OSQP's infinity, as diff_ik writes it
-BOX_ITERATIONS = 3  # active-set iterations unrolled in the graph
+BOX_ITERATIONS = 3  # active-set iterations unrolled in the graph: the box alone
 
 
 def _finite(x: ca.SX) -> ca.SX:
@@ -90,24 +91,6 @@ def _vmin(a: ca.SX, b: ca.SX) -> ca.SX:
 
 def _vmax(a: ca.SX, b: ca.SX) -> ca.SX:
     return ca.if_else(a > b, a, b)
-
-
-def _cholesky_solve(H: ca.SX, b: ca.SX) -> ca.SX:
-    """``H^{-1} b`` for a symmetric positive definite ``H`` (n x n) by ``H = L L^T``."""
-    n = H.shape[0]
-    L = [[ca.SX(0.0)] * n for _ in range(n)]
-    for j in range(n):
-        d = H[j, j] - sum((L[j][k] * L[j][k] for k in range(j)), ca.SX(0.0))
-        L[j][j] = ca.sqrt(d)  # NaN for a non-positive pivot
-        for i in range(j + 1, n):
-            L[i][j] = (H[i, j] - sum((L[i][k] * L[j][k] for k in range(j)), ca.SX(0.0))) / L[j][j]
-    y = [ca.SX(0.0)] * n
-    for i in range(n):
-        y[i] = (b[i] - sum((L[i][k] * y[k] for k in range(i)), ca.SX(0.0))) / L[i][i]
-    x = [ca.SX(0.0)] * n
-    for i in reversed(range(n)):
-        x[i] = (y[i] - sum((L[k][i] * x[k] for k in range(i + 1, n)), ca.SX(0.0))) / L[i][i]
-    return ca.vertcat(*x)
 
 
 def _upper_solve(R: ca.SX, b: ca.SX) -> ca.SX:
@@ -126,45 +109,6 @@ def _log3(Re: ca.SX) -> tuple[ca.SX, ca.SX]:
     sn = ca.sqrt(ca.sumsqr(s))
     theta = ca.atan2(sn, c)
     return theta / ca.fmax(sn, 1e-300) * s, c  # s = 0 gives 0 either way
-
-
-def _box_active_set(H: ca.SX, g: ca.SX, x0: ca.SX, lower: ca.SX, upper: ca.SX,
-                     iterations: int) -> tuple[ca.SX, ca.SX]:
-    """The minimiser of ``1/2 x^T H x + g^T x`` on the box ``[lower, upper]`` by a primal-dual active
-    set, unrolled ``iterations`` times from the unconstrained ``x0``, and 1 when its KKT conditions
-    hold (then it is the box QP's unique solution), else 0.
-
-    Each iteration fixes at a bound every variable beyond it or held there with a multiplier of the
-    right sign (``grad_i = (H x + g)_i >= 0`` at a lower bound, ``<= 0`` at an upper one), frees the
-    others, and solves the free block ``H_FF x_F = -(g_F + H_FA x_A)`` (a masked 7x7 Cholesky).
-    """
-    n = H.shape[0]
-    x, at_lo, at_hi = x0, [ca.SX(0)] * n, [ca.SX(0)] * n
-    for _ in range(iterations):
-        grad = ca.mtimes(H, x) + g
-        for i in range(n):
-            keep_lo = ca.logic_and(at_lo[i], grad[i] >= 0)
-            keep_hi = ca.logic_and(at_hi[i], grad[i] <= 0)
-            new_lo = ca.logic_or(keep_lo, ca.logic_and(ca.logic_not(at_lo[i]), x[i] < lower[i]))
-            new_hi = ca.logic_or(keep_hi, ca.logic_and(ca.logic_not(at_hi[i]), x[i] > upper[i]))
-            at_lo[i], at_hi[i] = new_lo, ca.logic_and(new_hi, ca.logic_not(new_lo))
-        fixed = [ca.logic_or(at_lo[i], at_hi[i]) for i in range(n)]
-        xa = [ca.if_else(at_lo[i], lower[i], ca.if_else(at_hi[i], upper[i], 0.0)) for i in range(n)]
-        Hm = ca.SX(n, n)
-        rhs = []
-        for i in range(n):
-            for j in range(n):
-                Hm[i, j] = ca.if_else(fixed[i], 1.0 if i == j else 0.0, ca.if_else(fixed[j], 0.0, H[i, j]))
-            coupling = sum((ca.if_else(fixed[j], H[i, j] * xa[j], 0.0) for j in range(n)), ca.SX(0.0))
-            rhs.append(ca.if_else(fixed[i], xa[i], -(g[i] + coupling)))
-        x = _cholesky_solve(Hm, ca.vertcat(*rhs))
-    grad = ca.mtimes(H, x) + g
-    ok = 1
-    for i in range(n):
-        free = ca.logic_not(ca.logic_or(at_lo[i], at_hi[i]))
-        ok = ca.logic_and(ok, ca.logic_and(lower[i] <= x[i], x[i] <= upper[i]))
-        ok = ca.logic_and(ok, ca.logic_or(free, ca.if_else(at_lo[i], grad[i] >= 0, grad[i] <= 0)))
-    return x, ok
 
 
 def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int, m: int,
@@ -214,8 +158,8 @@ def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int,
         far = ca.logic_and(far, ca.logic_and(q[i] <= bounds._q_far_hi[i], q[i] >= bounds._q_far_lo[i]))
     upper = ca.vertcat(*[_vmin(dq_prev[i] + step[i], v[i]) for i in range(_N)])
     lower = ca.vertcat(*[_vmax(dq_prev[i] - step[i], -v[i]) for i in range(_N)])
-    x = _cholesky_solve(H, minus_g)
-    x_box, box_ok = _box_active_set(H, -minus_g, x, lower, upper, BOX_ITERATIONS)
+    x = cholesky_solve(H, minus_g)
+    x_box, box_ok, _, _ = box_active_set(H, -minus_g, x, lower, upper, BOX_ITERATIONS)
     inside = 1
     for i in range(_N):
         inside = ca.logic_and(inside, ca.logic_and(lower[i] <= x[i], x[i] <= upper[i]))

@@ -34,17 +34,42 @@ def _rows(rng: np.random.Generator, k: int) -> DamperRows:
     return rows
 
 
-def _same(a, b, interior: bool = True) -> None:  # type: ignore[no-untyped-def]
-    """Equal results: to rounding from the interior path, to OSQP's tolerance (1e-6) from OSQP."""
+def _qp(ik: DiffIK) -> tuple[np.ndarray, np.ndarray]:
+    """``H`` and ``g`` of the last step, from the values the kernel wrote for OSQP."""
+    H = np.zeros((7, 7))
+    for k, (r, c) in enumerate(zip(*ik._h_idx)):
+        H[r, c] = H[c, r] = ik._Px28[k]
+    return H, ik._qv7.copy()
+
+
+def _accurate_qp(H, g, rho, lo, hi, A, b):  # type: ignore[no-untyped-def]
+    """The same QP by OSQP at 1e-10 with polishing (the reference optimum)."""
+    import osqp
+    from scipy import sparse
+
+    P = sparse.csc_matrix(np.block([[H, np.zeros((7, 1))], [np.zeros((1, 7)), np.array([[rho]])]]))
+    rows = np.hstack([A, -np.ones((len(b), 1))])
+    Am = sparse.csc_matrix(np.vstack([np.eye(8), rows]))
+    lo_all = np.concatenate([lo, [0.0], -np.inf * np.ones(len(b))])
+    hi_all = np.concatenate([hi, [np.inf], b])
+    solver = osqp.OSQP()
+    solver.setup(P, np.concatenate([g, [0.0]]), Am, lo_all, hi_all, verbose=False, eps_abs=1e-12, eps_rel=1e-12,
+                 polishing=True, max_iter=100000)
+    x = solver.solve(raise_error=True).x
+    return x[:7], x[7]
+
+
+def _same(a, b, interior: bool = True, osqp_atol: float = 2e-5) -> None:  # type: ignore[no-untyped-def]
+    """Equal results: to rounding from the interior path, to OSQP's tolerance (1e-6 on its residuals) from OSQP."""
     assert a.status == b.status
-    np.testing.assert_allclose(a.dq, b.dq, rtol=0.0, atol=1e-9 if interior else 2e-5)
+    np.testing.assert_allclose(a.dq, b.dq, rtol=0.0, atol=1e-9 if interior else osqp_atol)
     assert abs(a.position_error - b.position_error) < 1e-12 and abs(a.rotation_error - b.rotation_error) < 1e-9
     assert a.relaxed_bounds == b.relaxed_bounds and a.active_collision_rows == b.active_collision_rows
 
 
 def test_kernel_equals_the_numpy_path_on_random_ticks(kin: PandaKinematics, rng: np.random.Generator) -> None:
     fast, slow = _pair(kin)
-    used = {"interior": 0, "box": 0, "osqp": 0, "numpy": 0}
+    used = {"interior": 0, "box": 0, "rows": 0, "osqp": 0, "numpy": 0}
     for t in range(400):
         q = READY_Q + 0.4 * rng.normal(size=7)
         dq_prev = rng.uniform(-0.5, 0.5, size=7)
@@ -64,8 +89,9 @@ def test_kernel_equals_the_numpy_path_on_random_ticks(kin: PandaKinematics, rng:
         _same(a, b, fast.interior)
         assert abs(fast.manipulability - slow.manipulability) < 1e-10
         fast_ok = bool(fast.kernel.info[0])  # type: ignore[union-attr]
-        used["numpy" if not fast_ok else ("interior" if fast.interior else "box" if fast.active_set else "osqp")] += 1
-    assert used["osqp"] > 0 and used["numpy"] > 0 and used["box"] > 0, used
+        path = "interior" if fast.interior else ("rows" if a.slack > 0 else "box") if fast.active_set else "osqp"
+        used["numpy" if not fast_ok else path] += 1
+    assert used["numpy"] > 0 and used["box"] > 0, used
 
 
 def test_kernel_equals_the_numpy_path_along_a_tracked_circle(kin: PandaKinematics) -> None:
@@ -135,3 +161,42 @@ def test_the_virtual_machine_fallback_gives_the_compiled_results(kin: PandaKinem
         ref = _ref(kin, q, rng, 1e-3)
         a, b = fast.step(q, np.zeros(7), ref, READY_Q), vm.step(q, np.zeros(7), ref, READY_Q)
         _same(a, b, fast.interior and vm.interior)
+
+
+def test_binding_dampers_are_solved_by_the_row_active_set_as_osqp_solves_them(kin: PandaKinematics) -> None:
+    """The TCP driven down through a plane 5 cm below it: two near-parallel damper rows bind with a
+    positive slack; the row active set (no OSQP) gives OSQP's commands to its tolerance."""
+    fast, slow = _pair(kin)
+    filt = JointFilter(READY_Q, 0.001)
+    M = kin.tcp_pose(READY_Q)
+    plane = M.translation[2] - 0.05
+    q, dq, rows_path = READY_Q.copy(), np.zeros(7), 0
+    for t in range(800):
+        kin.update(q)
+        p = kin.tcp_pose(q).translation
+        Jv = kin.tcp_jacobian(q)[:3]
+        rows = DamperRows.empty(12)
+        rows.count = 2
+        rows.rate[0], rows.distance[0] = Jv[2], p[2] - plane  # d = p_z - plane, d' = v_z
+        rows.rate[1], rows.distance[1] = 0.98 * Jv[2] + 0.02 * Jv[0], p[2] - plane + 1e-4
+        ref = CartesianState(M.translation - np.array([0.0, 0.0, min(2e-4 * t, 0.12)]), M.rotation,
+                             np.array([0.0, 0.0, -0.2 if t < 600 else 0.0]))
+        fast.rows.rate[:], fast.rows.distance[:], fast.rows.count = rows.rate, rows.distance, rows.count
+        a, b = fast.step(q, dq, ref, READY_Q, fast.rows), slow.step(q, dq, ref, READY_Q, rows)
+        if fast.active_set and a.slack > 0:
+            # the KKT point: feasible, and no costlier than OSQP's (which is exact only to its tolerance)
+            rows_path += 1
+            H, g = _qp(fast)
+            A = -fast.rows.rate[:2]  # rows -J_n x - s <= b(d)
+            bnd = fast._u[fast._nx:fast._nx + 2]
+            assert np.all(A @ a.dq - a.slack <= bnd + 1e-9) and a.slack >= 0.0
+            assert np.all(fast._l7 <= a.dq) and np.all(a.dq <= fast._u7)
+            x_ref, s_ref = _accurate_qp(H, g, fast.cfg.slack_weight, fast._l7, fast._u7, A, bnd)
+            np.testing.assert_allclose(a.dq, x_ref, rtol=0.0, atol=1e-7)  # the exact optimum
+            assert abs(a.slack - s_ref) < 1e-8
+            np.testing.assert_allclose(a.dq, b.dq, rtol=0.0, atol=1e-3)  # and OSQP's, to its tolerance
+        else:  # two OSQP solves from different warm starts: the slack weight makes x's error ~1e-5
+            _same(a, b, fast.interior, 2e-4)
+        cmd = filt.step(b.dq)
+        q, dq = cmd.q, cmd.dq
+    assert rows_path > 50
