@@ -44,7 +44,8 @@ the mean of the two, ``unit_start_us`` and ``unit_end_us`` the two):
 With ``--breakdown`` the controller tick itself is also split
 (``tick_breakdown``: microseconds per tick and calls per tick of the reference
 step, the forward kinematics, the distance field and its coal pair distances, the damper
-rows, the diff-IK step and its parts, the jerk filter, the monitors and the
+rows, the diff-IK step and its parts (``diffik_numpy_path``: the ticks its compiled kernel
+hands back; ``diffik_osqp``: the OSQP solves), the jerk filter, the monitors and the
 measured-state monitors), by the same kind of wrappers (nested inside the
 tick's own, so the tick figures of a breakdown run are a few microseconds
 high).

@@ -18,6 +18,22 @@ obstacles that did not move (:func:`scene_obstacles` with the previous list),
 so the distance field keeps its pairs and bounds; the workspace box and the
 Cartesian speed bound are kept as plain floats for the monitors.
 
+Compiled kernels (issue 21, libfranka's budget): the tick's arithmetic runs
+as casadi functions compiled to C once per machine
+(:mod:`~famhri_rt.ik.compiled`) and evaluated in place on the numpy arrays
+the parts already share, one call each: the capsule poses and motions
+(:mod:`~famhri_rt.collision.pose_kernel`), the damper rows
+(:mod:`~famhri_rt.collision.row_kernel`, written into the QP's
+:attr:`DiffIK.rows`), the QP's assembly, interior solve and box active set
+(:mod:`~famhri_rt.ik.step_kernel`), the active set of binding damper rows
+(:mod:`~famhri_rt.ik.row_qp_kernel`, only on the ticks that need it) and the
+jerk filter's pass-through (:mod:`~famhri_rt.motion.filter_kernel`). Each
+computes what its numpy path computes, checks its own requirements (a KKT
+test for the active sets) and hands any other case to that path (OSQP,
+Ruckig), so nothing that protects the arm is skipped: the bounds, the
+dampers, the filter and the monitors run every tick. Only the coal pair
+distances, the Ruckig calls and the monitors remain Python-level calls.
+
 Fault injection (:class:`~.injection.LoopInjection`, tests and the campaign):
 at a tick in ``qp_fail_ticks`` the solved QP's result is treated as failed
 (FLT511 on the same path as a real failure); at a tick in
