@@ -1,4 +1,4 @@
-"""Per-tick distances between the arm's capsules and the world (python-fcl).
+"""Per-tick distances between the arm's capsules and the world (coal; python-fcl for the plan-time objects).
 
 Pairs: every capsule against every obstacle (the table only against bodies
 above ``panda_link1``, which stands on it), and the self pairs of
@@ -20,7 +20,16 @@ and after an FCL call ``L = d - 5 mm``: FCL's GJK distances are not exact,
 and for capsules run up to 1.4 mm above the true distance (measured on 14,000
 random capsule pairs against the exact segment distance; 0.3 mm for
 capsule-box), so FCL's value itself is not a lower bound. The same margin is
-taken off the numpy bounds. A pair whose FCL distance is within 5 mm above
+taken off the numpy bounds. "FCL" below is the pair distance of the per-tick
+path, which runs on coal (Pinocchio's fork of FCL, installed with ``pin``):
+``coal.distance`` on a capsule and a box costs about 1 us from Python where
+python-fcl's costs 2-4 us, plus 2.5 us to set an FCL object's rotation, and
+python-fcl's signed distance of overlapping shapes (EPA) takes 75 us. coal's
+capsule-capsule distance is exact and its GJK runs to 1e-6; its capsule-box
+distances agree with python-fcl's within 0.4 mm (2,000 random pairs, python-fcl's
+GJK error), so the 5 mm margin is kept as it was. The obstacles carry their
+coal shapes and placements (:class:`~.obstacles.Obstacle`); python-fcl stays
+for the exact-mesh sweeps of :mod:`~.swept` and the tests' brute force. A pair whose FCL distance is within 5 mm above
 ``d_i`` is therefore asked again each tick. When the
 obstacle list is refreshed (a new scene), an obstacle of the same id and shape
 keeps its pairs' bounds, less how far it moved
@@ -56,12 +65,15 @@ import itertools
 import math
 from dataclasses import dataclass
 
+import coal
 import fcl
 import numpy as np
 
 from famhri_rt.collision.obstacles import Obstacle
 from famhri_rt.collision.posed import CapsulePoser, PosedCapsules
 from famhri_rt.collision.proxies import LinkProxy, srdf_disabled_pairs
+from famhri_rt.collision.pose_kernel import PoseKernel, build_pose_function
+from famhri_rt.collision.row_kernel import RowKernel
 from famhri_rt.collision.segments import point_segment_distance_sq, segment_distance
 from famhri_rt.collision.witnesses import WitnessArrays, unit_normals
 from famhri_rt.ik.dampers import CollisionRow, DamperRows
@@ -130,6 +142,22 @@ def _fcl_pair(o1: fcl.CollisionObject, o2: fcl.CollisionObject) -> tuple[float, 
     return float(d), np.asarray(res.nearest_points[0]), np.asarray(res.nearest_points[1])
 
 
+def capsule_shape(pc: PosedCapsules, i: int) -> tuple[coal.Capsule, coal.Transform3s]:
+    """Capsule ``i`` of ``pc`` as a coal shape and pose (FCL's frame: centred, axis along z)."""
+    L = float(np.linalg.norm(pc.b[i] - pc.a[i]))
+    T = _capsule_transform(pc.a[i], pc.b[i])
+    return coal.Capsule(float(pc.radius[i]), L), coal.Transform3s(T.getRotation(), T.getTranslation())
+
+
+def coal_pair(s1: coal.ShapeBase, T1: coal.Transform3s, s2: coal.ShapeBase,
+              T2: coal.Transform3s) -> tuple[float, np.ndarray, np.ndarray]:
+    """Signed distance (m) and witness points (base frame) of two coal shapes, as the per-tick path computes them."""
+    req, res = coal.DistanceRequest(), coal.DistanceResult()
+    req.enable_signed_distance = True
+    d = coal.distance(s1, T1, s2, T2, req, res)
+    return float(d), res.getNearestPoint1(), res.getNearestPoint2()
+
+
 @dataclass
 class _Pairs:
     """Every pair of one obstacle list and ``exclude``: capsule-object, capsule-table, then self pairs.
@@ -167,7 +195,9 @@ class DistanceField:
         self._pj = np.array([j for _, j in self.self_pairs], dtype=int)
         pc = self.poser.pose()
         n = len(pc.names)
-        self._caps = [_capsule_object(pc, i) for i in range(n)]
+        # coal capsules (centred, axis along z, as FCL's) and their poses, set before each pair distance
+        self._shapes = [coal.Capsule(float(pc.radius[i]), float(np.linalg.norm(pc.b[i] - pc.a[i]))) for i in range(n)]
+        self._T = [coal.Transform3s() for _ in range(n)]
         self._inv_len2 = 1.0 / np.maximum(np.einsum("ij,ij->i", pc.b - pc.a, pc.b - pc.a), 1e-18)
         self._above_table = np.array([nm not in ON_TABLE for nm in pc.names])
         self._self_radii = (self.poser.radius[self._pi] + self.poser.radius[self._pj]).tolist()
@@ -190,8 +220,33 @@ class DistanceField:
         self._mask_diff = self._mask[:n, None, :] - self._mask[None, :, :]
         self.arrays = WitnessArrays.empty(n * 8 + len(self.self_pairs))
         self._pairs: _Pairs | None = None
-        self._res = fcl.DistanceResult()
+        self._res = coal.DistanceResult()
+        self._req = coal.DistanceRequest()  # signed distances (coal's default)
+        self._req.enable_signed_distance = True
         self._xbuf = np.zeros((0, 6))
+        self._row_kernel: RowKernel | None = None
+        self._pose_kernel = self._make_pose_kernel()
+        # per capsule, live views of its FCL frame's rotation and origin in the poser's buffer
+        self._rot_views = [self.poser._frames_T[i].T for i in range(n)]
+        self._centre_views = [self.poser.centre[i] for i in range(n)]
+        self._joint_of = np.append(self.poser.joint, 0).astype(float)  # index -1 (a static obstacle): 0 joints
+
+    def _make_pose_kernel(self) -> PoseKernel | None:
+        """The compiled poses and motions (:mod:`~.pose_kernel`) on ``data.oMi`` in place, when its layout allows."""
+        poser = self.poser
+        G = poser._G
+        if G is None:
+            return None
+        flat = G.reshape(-1)
+        if not np.shares_memory(flat, G):
+            return None
+        fn = build_pose_function(poser._P0, poser.joint, poser._sign, poser._ey, len(self.kin.data.oMi))
+        return PoseKernel(fn, flat, self._prev_ends, poser._points, self._m_caps)
+
+    def use_row_kernel(self, out: DamperRows) -> None:
+        """Compute :meth:`damper_rows` into ``out`` (the QP's buffer) with the compiled
+        :class:`~.row_kernel.RowKernel` from now on (same rows; the numpy path stays the fallback)."""
+        self._row_kernel = RowKernel(self.kin.data.J, out)
 
     # -- the per-tick path ------------------------------------------------------------------
 
@@ -282,8 +337,12 @@ class DistanceField:
         """All pairs within the influence distance at the configuration of the last
         ``kin.update``, into :attr:`arrays` (overwritten by the next call); obstacles whose
         id is in ``exclude`` (held object, target on the final approach) are skipped."""
-        poser, infl, caps = self.poser, self.influence, self._caps
-        poser.pose_into(gripper_width)
+        poser, infl, shapes, T = self.poser, self.influence, self._shapes, self._T
+        pk = self._pose_kernel
+        if pk is not None:
+            pk(gripper_width)  # the poses, and each capsule's motion m since the last call
+        else:
+            poser.pose_into(gripper_width)
         ends, motion = poser._ends, self._motion
         pairs = self._pairs
         if self._fresh:
@@ -294,11 +353,12 @@ class DistanceField:
             pairs = None
         else:
             # m = max(|da|, |db|) per capsule, then L -= m_a + m_b per pair (module doc)
-            delta = np.subtract(ends, self._prev_ends, out=self._delta)
-            np.square(delta, out=delta)
-            np.dot(self._delta_rows, self._ones3, out=self._d2_rows)  # |da|^2, |db|^2: the row sums
-            np.maximum(self._d2_a, self._d2_b, out=self._m_caps)
-            np.sqrt(self._m_caps, out=self._m_caps)
+            if pk is None:
+                delta = np.subtract(ends, self._prev_ends, out=self._delta)
+                np.square(delta, out=delta)
+                np.dot(self._delta_rows, self._ones3, out=self._d2_rows)  # |da|^2, |db|^2: the row sums
+                np.maximum(self._d2_a, self._d2_b, out=self._m_caps)
+                np.sqrt(self._m_caps, out=self._m_caps)
             if pairs is not None:
                 pairs.bound -= motion.take(pairs.robot) + motion.take(pairs.other)
         self._prev_ends[:] = ends
@@ -306,26 +366,32 @@ class DistanceField:
             pairs = self._build_pairs(obstacles, exclude)  # fresh obstacle bounds, self bounds already advanced
         out = self.arrays
         out.clear()
-        res, req, dist, tol = self._res, _REQUEST, fcl.distance, FCL_TOLERANCE
+        res, req, dist, tol = self._res, self._req, coal.distance, FCL_TOLERANCE
         placed = 0
         centre, bound, names = poser.centre, pairs.bound, poser.names
+        rot, ctr, stage = self._rot_views, self._centre_views, out._staged.append
         for k in (bound < infl).nonzero()[0].tolist():
             i, j, ob = pairs.robot_list[k], pairs.other_list[k], pairs.obstacles[k]
-            if not placed >> i & 1:
-                poser.place(caps[i], i)
+            if not placed >> i & 1:  # CapsulePoser.place_transform, on views made once
+                T[i].setRotation(rot[i])
+                T[i].setTranslation(ctr[i])
                 placed |= 1 << i
             if j >= 0 and not placed >> j & 1:
-                poser.place(caps[j], j)
+                T[j].setRotation(rot[j])
+                T[j].setTranslation(ctr[j])
                 placed |= 1 << j
-            res.min_distance = math.inf
-            d = dist(caps[i], caps[j] if ob is None else ob.obj, req, res)
+            res.clear()
+            if ob is None:
+                d = dist(shapes[i], T[i], shapes[j], T[j], req, res)
+            else:
+                d = dist(shapes[i], T[i], ob.shape, ob.placement, req, res)
             bound[k] = d - tol
             if d < infl:
-                p_robot, p_other = res.nearest_points
-                if ob is None:
-                    out.add(d, p_robot, p_other, i, j, names[j], centre[j].copy())
+                p_robot, p_other = res.getNearestPoint1(), res.getNearestPoint2()
+                if ob is None:  # WitnessArrays.add
+                    stage((d, p_robot, p_other, i, j, names[j], centre[j].copy()))
                 else:
-                    out.add(d, p_robot, p_other, i, -1, ob.id, ob.centre)
+                    stage((d, p_robot, p_other, i, -1, ob.id, ob.centre))
         out.flush()
         return out
 
@@ -347,8 +413,17 @@ class DistanceField:
         """
         k = min(w.count, max_rows, out.capacity)
         out.count = k
-        if k == 0:
+        rk = self._row_kernel
+        if k == 0:  # (rows past ``count`` are never read)
             return out
+        if rk is not None and out is rk.out and w.capacity >= rk.m:
+            if w.p_robot is not rk.bound_to:
+                rk.bind(w.p_robot, w.p_other, w.distance)
+            m = rk.m
+            np.take(self._joint_of, w.robot[:m], out=rk.j_robot)
+            np.take(self._joint_of, w.other[:m], out=rk.j_other)
+            if rk(k):
+                return out
         if self._xbuf.shape[0] < k:
             self._xbuf = np.zeros((k, 6))
         # the witnesses are sorted, closest first

@@ -36,6 +36,18 @@ rows have zero coefficients and an infinite bound; ``A`` is re-sent only when
 damper rows change. A failed solve returns a status with ``ok = False`` (and
 the previous command as ``dq``), never raises.
 
+Interior fast path: the QP is strictly convex (``H`` is positive definite
+for ``lambda > 0`` or a posture row, and the slack's weight ``rho > 0``), so
+when the unconstrained minimiser ``dq* = -H^{-1} g`` (one Cholesky solve,
+LAPACK ``dposv``) already satisfies every constraint (``l <= dq* <= u`` and
+each damper row with ``s = 0``), it is the QP's unique solution: the KKT
+conditions hold with all multipliers 0 (the slack at its bound ``s = 0`` has a
+zero gradient ``rho s``). Then OSQP is not called; the solution is the exact
+optimum OSQP approximates to its tolerances. Any active bound, a damper row
+that binds, or a failed factorisation falls back to OSQP, warm-started as
+before. Measured in ``bench_tick``: most ticks of the example plans take
+this path (the bounds and dampers bind near limits and obstacles only).
+
 Per tick the values go straight into the arrays OSQP reads: the upper triangle
 of ``H`` is gathered (``np.take``) into ``P``'s values, ``g``, ``l``, ``u`` are
 written in place, and the damper rows into ``A``'s values, whose CSC layout is
@@ -56,12 +68,15 @@ import numpy as np
 import osqp
 import pinocchio as pin
 from scipy import sparse
-from scipy.linalg.lapack import dgesv
+from scipy.linalg.lapack import dgesv, dposv
 
 from famhri_rt.ik.bounds import JointVelocityBounds
+from famhri_rt.ik.compiled import compiled
 from famhri_rt.ik.config import DiffIKConfig
 from famhri_rt.ik.dampers import CollisionRow, DamperRows, active_rows, damper_bound
 from famhri_rt.ik.qp_status import DiffIKStatus, status_from_osqp
+from famhri_rt.ik.row_qp_kernel import RowQPKernel
+from famhri_rt.ik.step_kernel import S_COUNT, StepKernel, build_step_function
 from famhri_rt.kinematics.panda import PandaKinematics
 from famhri_rt.motion.state import CartesianState
 
@@ -99,7 +114,8 @@ def man_check(m: float) -> float:
 class DiffIK:
     """The per-tick QP; build once, call :meth:`step` every period."""
 
-    def __init__(self, kinematics: PandaKinematics, config: DiffIKConfig | None = None) -> None:
+    def __init__(self, kinematics: PandaKinematics, config: DiffIKConfig | None = None,
+                 use_kernel: bool = True) -> None:
         self.kin, self.cfg = kinematics, config or DiffIKConfig()
         c = self.cfg
         m = c.max_collision_rows
@@ -152,6 +168,9 @@ class DiffIK:
         self._G = np.zeros((_N + 1, _N + 1))  # [Jaug | vaug]^T [Jaug | vaug] = [[H - lambda^2 I, -g]; [., .]]
         self._H_diag = self._G.reshape(-1)[: _N * (_N + 2): _N + 2]
         self._minus_g = self._G[:_N, _N]
+        self._H7 = self._G[:_N, :_N]  # H once lambda^2 is on the diagonal (the Gram block of the rows)
+        self.interior = False  # whether the last step's solution came from the interior fast path
+        self.active_set = False  # whether it came from the kernel's box active set (no OSQP either)
         self._e_p = np.zeros(3)
         self._R_err = np.zeros((3, 3))
         self._dq_nom = np.zeros(_N)
@@ -167,6 +186,19 @@ class DiffIK:
         self._sol = self._info = None  # the compiled solver's persistent solution and info objects
         self._a_dirty = True
         self._had_rows = False
+        self.kernel: StepKernel | None = None
+        #: the damper rows the kernel reads in place (pass this object to :meth:`step` to avoid a copy)
+        self.rows = DamperRows.empty(max(m, 1), _N)
+        if use_kernel and m > 0:
+            fn = compiled(build_step_function(c, self._bounds, self._nx, m, *self._h_idx))
+            self.kernel = StepKernel(fn, kinematics.data.J, self._tcp_p, self._tcp_R, self.rows.rate,
+                                     self.rows.distance, self._Px28, self._qv7, self._l7, self._u7, self._Ax,
+                                     self._u[self._nx:])
+            self._ks = self.kernel.state
+            self.row_qp = RowQPKernel(self._nx, m, *self._h_idx,
+                                      [self._Px28, self._qv7, self._l7, self._u7, self._Ax, self._u[self._nx:],
+                                       self.kernel.x_box], c.slack_weight)
+            self._k_in = self._ks[:S_COUNT]  # q, dq_prev, q_nom, n_prev, p_ref, R_ref, v_ref, w_ref in this order
 
     @staticmethod
     def _pattern(M: sparse.csc_matrix) -> tuple[np.ndarray, np.ndarray]:
@@ -246,7 +278,52 @@ class DiffIK:
 
         ``ref`` is the reference at the *current* time: its twist is the
         feed-forward over the coming period.
+
+        With the kernel (:mod:`~famhri_rt.ik.step_kernel`) the arithmetic of
+        the tick runs as one casadi evaluation; whenever the kernel's
+        requirements do not hold (near a position bound, at a start or a
+        singularity, a rotation error near pi, a non-finite figure) the numpy
+        path below computes the tick, as it would without the kernel.
         """
+        kern = self.kernel
+        if kern is None or not (collisions is None or isinstance(collisions, DamperRows)):
+            return self._step_numpy(q, dq_prev, ref, q_nom, collisions)
+        rows, m = self.rows, self.cfg.max_collision_rows
+        n_rows = 0 if collisions is None else min(collisions.count, m)
+        if n_rows and collisions is not rows:
+            rows.rate[:n_rows], rows.distance[:n_rows] = collisions.rate[:n_rows], collisions.distance[:n_rows]
+        self._ks[S_COUNT] = n_rows
+        self.kin.update(q)  # the kernel reads data.J and the TCP pose in place
+        np.concatenate((q, dq_prev, q_nom, self._n_prev, ref.p, ref.R.reshape(9), ref.v, ref.w), out=self._k_in)
+        self.active_set = False
+        kern()  # also writes every damper row of A's values and u
+        ok, inside, man, ep, er, box = kern.info.tolist()
+        if not ok:
+            self._n_rows = m  # the numpy path rewrites (or zeroes) every row the kernel wrote
+            return self._step_numpy(q, dq_prev, ref, q_nom, collisions)
+        if n_rows or self._n_rows:
+            self._a_dirty = True
+        self._n_rows = n_rows
+        self.manipulability = man
+        if man > 1e-12:
+            self._n_prev = kern.n.copy()
+        if inside:
+            self.interior = True
+            return DiffIKResult(kern.x.copy(), DiffIKStatus.SOLVED, ep, er, 0.0, False, n_rows)
+        self.interior = False
+        if box:  # the box QP's KKT point, which satisfies every damper row with s = 0 (step_kernel)
+            self.active_set = True
+            return DiffIKResult(kern.x_box.copy(), DiffIKStatus.SOLVED, ep, er, 0.0, False, n_rows)
+        if n_rows:  # binding damper rows: their active set, on the kernel's outputs (row_qp_kernel)
+            qp_ok, slack = self.row_qp()
+            if qp_ok:
+                self.active_set = True
+                return DiffIKResult(self.row_qp.x.copy(), DiffIKStatus.SOLVED, ep, er, slack, False, n_rows)
+        return self._osqp_result(dq_prev, ep, er, False, n_rows)  # P's values and q written by the kernel
+
+    def _step_numpy(self, q: np.ndarray, dq_prev: np.ndarray, ref: CartesianState, q_nom: np.ndarray,
+                    collisions: list[CollisionRow] | DamperRows | None = None) -> DiffIKResult:
+        """:meth:`step` in numpy and LAPACK calls."""
         c = self.cfg
         J = self.kin.tcp_jacobian(q)
         e_p = np.subtract(ref.p, self._tcp_p, out=self._e_p)
@@ -265,13 +342,22 @@ class DiffIK:
         va[6] = self._sqrt_wp * min(max(pull, -c.posture_speed_max), c.posture_speed_max)
         np.dot(self._Jv.T, self._Jv, out=G)
         self._H_diag += lam2
-        G.take(self._h_flat, out=self._Px28)
-        np.negative(self._minus_g, out=self._qv7)
         relaxed = self._bounds.into(q, dq_prev, self._l7, self._u7)
         n_rows = self._collision_rows(collisions) if c.max_collision_rows > 0 else 0
         ep, er = math.hypot(*e[:3]), math.hypot(*e[3:])
-        if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._qv.tolist())):
+        self.interior = False
+        if not math.isfinite(ep + er + man_check(self.manipulability) + sum(self._minus_g.tolist())):
             return DiffIKResult(dq_prev.copy(), DiffIKStatus.FAILED, ep, er, math.nan, relaxed, n_rows)
+        x = self._interior(n_rows)
+        if x is not None:
+            self.interior = True
+            return DiffIKResult(x, DiffIKStatus.SOLVED, ep, er, 0.0, relaxed, n_rows)
+        G.take(self._h_flat, out=self._Px28)
+        np.negative(self._minus_g, out=self._qv7)
+        return self._osqp_result(dq_prev, ep, er, relaxed, n_rows)
+
+    def _osqp_result(self, dq_prev: np.ndarray, ep: float, er: float, relaxed: bool, n_rows: int) -> DiffIKResult:
+        """OSQP on the values already written (``P``'s, ``q``, ``l``, ``u``, ``A``'s) and the result."""
         try:
             x, status_val = self._solve(self._Px)
         except (ValueError, RuntimeError, TypeError, osqp.OSQPException):
@@ -283,6 +369,21 @@ class DiffIK:
             return DiffIKResult(dq_prev.copy(), status, ep, er, math.nan, relaxed, n_rows)
         slack = float(x[_N]) if self._nx > _N else 0.0
         return DiffIKResult(x[:_N], status, ep, er, slack, relaxed, n_rows)  # x is the solver's fresh copy
+
+    def _interior(self, n_rows: int) -> np.ndarray | None:
+        """The unconstrained minimiser ``dq* = H^{-1} (-g)`` when it satisfies every constraint (then it is
+        the QP's solution, module doc), else ``None``; a NaN fails every comparison."""
+        _, x, info = dposv(self._H7, self._minus_g)
+        if info != 0:
+            return None
+        xs = x.tolist()
+        if not all(lo <= v <= hi for v, lo, hi in zip(xs, self._l7.tolist(), self._u7.tolist())):
+            return None
+        if n_rows:  # -J_n dq <= b(d) for the active rows (A's values hold -J_n^T)
+            nx = self._nx
+            if not (x.dot(self._Ax_cols[:_N, 1:1 + n_rows]) <= self._u[nx:nx + n_rows]).all():
+                return None
+        return x
 
     def _solve(self, Px: np.ndarray) -> tuple[np.ndarray, int]:
         """Set up on the first call, then update values and solve warm-started.

@@ -20,7 +20,7 @@ from famhri_rt.collision import (
     scene_obstacles,
     table_obstacle,
 )
-from famhri_rt.collision.distances import _capsule_object, _fcl_pair
+from famhri_rt.collision.distances import _capsule_object, _fcl_pair, capsule_shape, coal_pair
 from famhri_rt.collision.segments import point_segment_distance_sq, segment_distance
 from famhri_rt.ik import DamperRows, DiffIKConfig
 from famhri_rt.ik.bounds import JointVelocityBounds
@@ -113,40 +113,66 @@ def test_advanced_bounds_miss_no_pair_along_a_moving_arm(rng: np.random.Generato
         pc = field.poser.pose(width)
         expected = {}
         for i, name in enumerate(pc.names):
-            cap = _capsule_object(pc, i)
+            cap = capsule_shape(pc, i)
             for ob in obs:
                 if ob.id in exclude or (ob.is_table and name in ("panda_link0", "panda_link1")):
                     continue
-                d, _, _ = _fcl_pair(cap, ob.obj)
+                d, _, _ = coal_pair(*cap, ob.shape, ob.placement)
                 if d < field.influence:
                     expected[(name, ob.id)] = d
         for i, j in field.self_pairs:
-            d, _, _ = _fcl_pair(_capsule_object(pc, i), _capsule_object(pc, j))
+            d, _, _ = coal_pair(*capsule_shape(pc, i), *capsule_shape(pc, j))
             if d < field.influence:
                 expected[(pc.names[i], pc.names[j])] = d
         assert set(found) == set(expected), k
-        for key, d in expected.items():  # FCL on the same capsule, framed differently about its axis: GJK's tolerance
-            assert found[key] == pytest.approx(d, abs=2e-3)
+        for key, d in expected.items():  # the same capsule, framed differently about its axis: GJK's tolerance
+            assert found[key] == pytest.approx(d, abs=1e-5)
         kinds |= {"self" if o.startswith("panda") else "table" if o == "__table__" else "object" for _, o in found}
     assert kinds >= {"self", "object"}
 
 
-def test_damper_rows_equal_the_point_jacobian_rows(rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("kernel", [False, True])
+def test_damper_rows_equal_the_point_jacobian_rows(rng: np.random.Generator, kernel: bool) -> None:
+    """Both the numpy path and the compiled row kernel (into the buffer it is bound to)."""
     kin = PandaKinematics()
     field = DistanceField(kin, panda_proxies())
+    out = DamperRows.empty(5)
+    if kernel:
+        field.use_row_kernel(out)
     obs = _scene(rng)
-    seen_self = False
+    seen_self, counts = False, set()
     for _ in range(60):
         kin.update(np.clip(READY_Q + rng.normal(0.0, 0.6, 7), kin.q_min, kin.q_max))
         ws = field.witnesses(obs, 0.04)
         seen_self |= any(w.other_frame is not None for w in ws)
         reference = sorted(field.rows(ws), key=lambda r: r.distance)[:5]
-        rows = field.damper_rows(field.arrays, 5, DamperRows.empty(5))
+        rows = field.damper_rows(field.arrays, 5, out)
         assert rows.count == len(reference)
+        counts.add(rows.count)
         for k, r in enumerate(reference):
             assert rows.distance[k] == r.distance
             np.testing.assert_allclose(rows.rate[k], r.distance_rate_row(), atol=1e-12)
-    assert seen_self
+    assert seen_self and len(counts) > 2
+
+
+def test_row_kernel_hands_touching_witnesses_to_the_numpy_path() -> None:
+    """Coinciding witness points: the normal comes from the centres (numpy path), in both."""
+    kin = PandaKinematics()
+    kin.update(READY_Q)
+    fields = [DistanceField(kin, panda_proxies()) for _ in range(2)]
+    outs = [DamperRows.empty(4), DamperRows.empty(4)]
+    fields[1].use_row_kernel(outs[1])
+    for field, out in zip(fields, outs):
+        w = field.arrays
+        w.clear()
+        p = kin.tcp_pose(READY_Q).translation
+        w.add(0.0, p.copy(), p.copy(), 9, -1, "o", p + np.array([0.0, 0.0, -0.1]))
+        w.add(0.01, p.copy(), p + np.array([0.0, 0.0, -0.01]), 3, -1, "o", p)
+        w.flush()
+        field.damper_rows(w, 4, out)
+    assert outs[0].count == outs[1].count == 2
+    np.testing.assert_allclose(outs[1].rate[:2], outs[0].rate[:2], atol=1e-12)
+    assert np.abs(outs[1].rate[0]).max() > 0.0
 
 
 def test_joint_placement_view_follows_pinocchio(rng: np.random.Generator) -> None:
@@ -247,11 +273,12 @@ def test_scene_obstacles_reuse_what_did_not_move(rng: np.random.Generator) -> No
     assert len(scene_obstacles(_scene_of(moved[1:]), previous=second)) == len(moved)  # one object fewer
 
 
-def test_filter_pass_through_test_equals_the_exact_test(rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("kernel", [False, True])
+def test_filter_pass_through_test_equals_the_exact_test(rng: np.random.Generator, kernel: bool) -> None:
     """The cheaper first test (|dq| <= v_safe) never passes a command the stopping-velocity test rejects,
-    and the filter passes exactly the commands the exact test accepts."""
+    and the filter passes exactly the commands the exact test accepts (numpy test and compiled kernel)."""
     lim = ScaledJointLimits()
-    f = JointFilter(READY_Q, DT := 0.001, lim)
+    f = JointFilter(READY_Q, DT := 0.001, lim, use_kernel=kernel)
     vmax, amax, jmax = lim.dq_max, lim.ddq_max, lim.dddq_max
     passed = rejected = 0
     for _ in range(3000):
@@ -269,3 +296,41 @@ def test_filter_pass_through_test_equals_the_exact_test(rng: np.random.Generator
         passed += exact
         rejected += not exact
     assert passed > 100 and rejected > 100
+
+
+def test_filter_kernel_gives_the_numpy_commands(rng: np.random.Generator) -> None:
+    """Along random targets (pass-through and Ruckig ticks, a NaN), both filters command the same states."""
+    fast, slow = JointFilter(READY_Q, 0.001), JointFilter(READY_Q, 0.001, use_kernel=False)
+    assert fast._kernel is not None and slow._kernel is None
+    active = 0
+    for k in range(2000):
+        jerk = rng.normal(0.0, 1.0, 7) * slow.limits.dddq_max * 0.001 * (0.6 if k % 5 else 3.0)
+        target = slow.state.dq + 0.001 * (slow.state.ddq + jerk)
+        if k == 1000:
+            target[3] = np.nan
+        a, b = fast.step(target), slow.step(target)
+        assert fast.active == slow.active and fast.result == slow.result
+        active += slow.active
+        for x, y in ((a.q, b.q), (a.dq, b.dq), (a.ddq, b.ddq)):
+            np.testing.assert_allclose(x, y, rtol=0.0, atol=1e-12)
+    assert 100 < active < 1900
+
+
+def test_pose_kernel_gives_the_numpy_poses_motions_and_witnesses(rng: np.random.Generator) -> None:
+    """The compiled poses and motions of the distance field against the poser's product and numpy's motions."""
+    kin = PandaKinematics()
+    fast, slow = DistanceField(kin, panda_proxies()), DistanceField(kin, panda_proxies())
+    assert fast._pose_kernel is not None
+    slow._pose_kernel = None
+    obs = _scene(rng)
+    q0, q1 = READY_Q, np.clip(READY_Q + rng.normal(0.0, 0.6, 7), kin.q_min, kin.q_max)
+    for k, s in enumerate(np.linspace(0.0, 1.0, 80)):
+        kin.update(q0 + s * (q1 - q0))
+        width = 0.08 * abs(np.sin(k / 7.0))
+        a, b = fast.measure(obs, width), slow.measure(obs, width)
+        np.testing.assert_allclose(fast.poser._points, slow.poser._points, rtol=0.0, atol=1e-14)
+        if k:  # (the first call has no previous pose: its motion is not used)
+            np.testing.assert_allclose(fast._m_caps, slow._m_caps, rtol=0.0, atol=1e-14)
+        assert a.count == b.count
+        np.testing.assert_allclose(a.distance[:a.count], b.distance[:b.count], rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(fast._pairs.bound, slow._pairs.bound, rtol=0.0, atol=1e-12)
