@@ -20,12 +20,15 @@ bound collapses to the point of that interval closest to the position bound,
 and ``relaxed`` reports it. The QP stays feasible; the monitors judge.
 
 Far from every position bound (gap ``g >= g_far``, beyond which no
-position rule can be tighter than the velocity bound; with an envelope also
-``g + margin >= (dq_max + offset)^2 / (2 decel)``) only the velocity and
-acceleration intervals matter; :meth:`JointVelocityBounds.into` checks that
-case first, on ``q`` directly (``g >= g_far`` is
-``q_min + margin + g_far <= q <= q_max - margin - g_far``), and writes the two
-intervals into the caller's arrays, which is what the QP's per-tick update uses.
+position rule can be tighter than the velocity bound) only the velocity and
+acceleration intervals matter, and the envelope where there is one;
+:meth:`JointVelocityBounds.into` checks that case first, on ``q`` directly
+(``g >= g_far`` is ``q_min + margin + g_far <= q <= q_max - margin - g_far``),
+and writes the intervals into the caller's arrays, which is what the QP's
+per-tick update uses. The envelope is not part of ``g_far``: it is tighter
+than ``f_v dq_max`` up to ``(dq_max + offset)^2 / (2 decel)`` from a limit
+(0.7-1.9 rad on the FR3, most of the workspace), but it is cheap to apply,
+so the far case stays the common one.
 """
 
 from __future__ import annotations
@@ -55,8 +58,6 @@ class JointVelocityBounds:
         # Beyond this gap no position rule can be tighter than the velocity bound.
         self.g_far = np.maximum(self.v**2 / self.a2, self.v / self.k)
         self.limits, self.envelope, self.f_v = lim, cfg.envelope, cfg.velocity_factor
-        if cfg.envelope is not None:
-            self.g_far = np.maximum(self.g_far, cfg.envelope.free_gap(lim.dq_max) - cfg.q_margin)
         self._q_far_hi = self.q_b[0] - self.g_far[0]
         self._q_far_lo = -(self.q_b[1] - self.g_far[1])
         self._v, self._step = self.v[0].copy(), self.step[0].copy()
@@ -71,7 +72,12 @@ class JointVelocityBounds:
             np.minimum(t, self._v, out=upper)
             np.subtract(dq_prev, self._step, out=t)
             np.maximum(t, self._neg_v, out=lower)
-            return False
+            if self.envelope is None:
+                return False
+            np.minimum(upper, self.f_v * self.envelope.upper(self.limits, q), out=upper)
+            np.maximum(lower, self.f_v * self.envelope.lower(self.limits, q), out=lower)
+            if np.all(lower <= upper):
+                return False
         lo, hi, relaxed = self(q, dq_prev)
         lower[:], upper[:] = lo, hi
         return relaxed
@@ -80,7 +86,7 @@ class JointVelocityBounds:
         """``(lower, upper, relaxed)`` for ``dq`` (rad/s) at configuration ``q`` (rad)."""
         g = self.q_b - self.sign * q  # row 0: gap to the upper bound, row 1: to the lower
         acc = self.step + self.sign * dq_prev
-        if (g >= self.g_far).all():  # far from every position bound (the common case)
+        if (g >= self.g_far).all() and self.envelope is None:  # far from every position bound (the common case)
             b = np.minimum(self.v, acc)
             return -b[1], b[0], False
         pos = np.minimum(self.k * g, np.sqrt(self.a2 * np.maximum(g, 0.0)))

@@ -34,9 +34,10 @@ The graph computes, as the module doc of :mod:`~famhri_rt.ik.diff_ik` states:
 - ``lambda^2``, the stacked rows ``[sqrt(W) J, sqrt(W) v_des; sqrt(w_p) n^T,
   sqrt(w_p) sat(k_p n^T (q_nom - q))]`` and their Gram matrix, hence ``H``
   (upper triangle in OSQP's CSC order) and ``g``;
-- the far-from-limits box ``max(dq_prev - a dt, -v) <= dq <= min(dq_prev +
-  a dt, v)`` (required: every joint farther than ``g_far`` from its position
-  bound, :class:`~famhri_rt.ik.bounds.JointVelocityBounds`);
+- the joint velocity box of :class:`~famhri_rt.ik.bounds.JointVelocityBounds`
+  (velocity, acceleration, the position rule with its margin, and ``f_v``
+  times the arm's envelope where it has one), required non-empty: an empty
+  one is the numpy path's relaxed case;
 - the damper rows of the constraint matrix ``A`` (its CSC values: per column
   the identity entry, then ``-J_n`` of the ``m`` rows, the slack's column
   ``-1``) and their bounds ``b(d) = xi (d - d_s) / (d_i - d_s)``; rows ``>= k``
@@ -151,13 +152,25 @@ def build_step_function(cfg: DiffIKConfig, bounds: JointVelocityBounds, nx: int,
     vaug = ca.vertcat(va6, va7)
     H = ca.mtimes(Jaug.T, Jaug) + lam2 * ca.SX.eye(_N)
     minus_g = ca.mtimes(Jaug.T, vaug)
-    # the far-from-limits box (JointVelocityBounds.into's common case)
-    v, step = bounds.v[0], bounds.step[0]
-    far = 1
+    # the joint velocity box of JointVelocityBounds (bounds.py), every rule but its relaxed case: velocity,
+    # acceleration, position with the margin, and f_v times the arm's envelope where it has one
+    v, step, k_lim = bounds.v[0], bounds.step[0], bounds.k
+    a2, q_hi, q_lo = bounds.a2[0], bounds.q_b[0], -bounds.q_b[1]
+    env, lim, f_v = bounds.envelope, bounds.limits, bounds.f_v
+    far, up, lo = 1, [], []
     for i in range(_N):
-        far = ca.logic_and(far, ca.logic_and(q[i] <= bounds._q_far_hi[i], q[i] >= bounds._q_far_lo[i]))
-    upper = ca.vertcat(*[_vmin(dq_prev[i] + step[i], v[i]) for i in range(_N)])
-    lower = ca.vertcat(*[_vmax(dq_prev[i] - step[i], -v[i]) for i in range(_N)])
+        g_up, g_lo = q_hi[i] - q[i], q[i] - q_lo[i]
+        u = _vmin(_vmin(dq_prev[i] + step[i], v[i]), _vmin(k_lim * g_up, ca.sqrt(a2[i] * _vmax(g_up, 0.0))))
+        lw = _vmax(_vmax(dq_prev[i] - step[i], -v[i]), -_vmin(k_lim * g_lo, ca.sqrt(a2[i] * _vmax(g_lo, 0.0))))
+        if env is not None:
+            ramp_up = ca.sqrt(_vmax(2.0 * env.decel[i] * (lim.q_max[i] - q[i]), 0.0))
+            ramp_lo = ca.sqrt(_vmax(2.0 * env.decel[i] * (q[i] - lim.q_min[i]), 0.0))
+            u = _vmin(u, f_v * _vmin(lim.dq_max[i], _vmax(0.0, ramp_up - env.offset[i])))
+            lw = _vmax(lw, f_v * _vmax(-lim.dq_max[i], _vmin(0.0, env.offset[i] - ramp_lo)))
+        far = ca.logic_and(far, lw <= u)  # an empty interval is the numpy path's (relaxed) case
+        up.append(u)
+        lo.append(lw)
+    upper, lower = ca.vertcat(*up), ca.vertcat(*lo)
     x = cholesky_solve(H, minus_g)
     x_box, box_ok, _, _ = box_active_set(H, -minus_g, x, lower, upper, BOX_ITERATIONS)
     inside = 1

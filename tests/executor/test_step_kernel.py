@@ -142,12 +142,34 @@ def test_kernel_tracks_a_configuration_in_the_fr3_config(kin: PandaKinematics, r
     cfg = ExecutorConfig(arm=FR3_ARM).diffik
     assert cfg.envelope is not None
     fast, slow = _pair(kin, cfg)
+    kernel_ticks = 0
     for _ in range(100):
         q = READY_Q + 0.3 * rng.normal(size=7)
         ref = _ref(kin, q, rng, 1e-2)
         dq_prev = rng.uniform(-0.3, 0.3, size=7)
         a, b = fast.step(q, dq_prev, ref, READY_Q), slow.step(q, dq_prev, ref, READY_Q)
         _same(a, b, fast.interior and slow.interior)
+        kernel_ticks += bool(fast.kernel.info[0])  # type: ignore[union-attr]
+    # the envelope is applied inside the kernel, not by sending every FR3 tick to the numpy path
+    assert kernel_ticks > 50, kernel_ticks
+
+
+def test_the_fr3_envelope_bounds_the_kernel_box_near_a_limit(kin: PandaKinematics) -> None:
+    from famhri_rt.executor.config import ExecutorConfig
+    from famhri_rt.safety.limits import FR3_ARM
+
+    cfg = ExecutorConfig(arm=FR3_ARM).diffik
+    fast, slow = _pair(kin, cfg)
+    q = READY_Q.copy()
+    q[6] = FR3_ARM.joints.q_max[6] - 0.1  # 0.1 rad from joint 7's limit: the envelope is down to 1.5 rad/s
+    dq_prev = np.zeros(7)
+    ref = _ref(kin, q, np.random.default_rng(3), 1e-2)
+    for _ in range(2):  # the first tick (no null-space direction yet) is the numpy path's
+        a, b = fast.step(q, dq_prev, ref, READY_Q), slow.step(q, dq_prev, ref, READY_Q)
+    _same(a, b, fast.interior and slow.interior)
+    assert bool(fast.kernel.info[0])  # type: ignore[union-attr]  # the kernel's own path
+    env = cfg.velocity_factor * FR3_ARM.envelope.upper(FR3_ARM.joints, q)[6]
+    assert env < cfg.velocity_factor * FR3_ARM.joints.dq_max[6] and a.dq[6] <= env + 1e-9
 
 
 def test_the_virtual_machine_fallback_gives_the_compiled_results(kin: PandaKinematics, rng: np.random.Generator,
