@@ -4,8 +4,9 @@ World faults go through :mod:`famhri_rt.sim.faults`; sensor faults through
 the :class:`~famhri_rt.sim.faults.FaultySensors` wrapper the executor reads;
 loop faults through the executor's own injection table
 (:mod:`famhri_rt.sim.loop_faults`: scripted compute times, QP failures,
-non-finite commands, a perception dropout), keyed on the next tick;
-the external stop through ``Executor.request_stop``. Units: N, m, rad, s.
+non-finite commands, a perception dropout), keyed on the next tick
+(on a loop the robot paces, :mod:`.paced_overrun` keeps the single overrun's
+report); the external stop through ``Executor.request_stop``. Units: N, m, rad, s.
 
 Each function takes the :class:`~.context.FaultContext` and records what it
 did in ``ctx.detail`` (and the thing it put into the world, whose contacts
@@ -169,8 +170,13 @@ def _loop():  # type: ignore[no-untyped-def]
 
 
 def _overrun(ctx: FaultContext, kind: str) -> None:
+    """Script the compute times (never a sleep); on a paced loop (the Franka) a scripted run of misses that
+    ends on time is also reported, as in simulated time (:mod:`.paced_overrun`)."""
+    from .paced_overrun import report_scripted_runs
+
     script = _loop().script_overrun(ctx.executor, kind, ctx.executor.k)
-    ctx.detail.update(ticks=len(script), compute_s=max(script.values()))
+    paced = report_scripted_runs(ctx.executor)
+    ctx.detail.update(ticks=len(script), compute_s=max(script.values()), **({"paced": True} if paced else {}))
 
 
 def single_overrun(ctx: FaultContext) -> None:
