@@ -5,7 +5,9 @@
 records in the order of the cases, with the executor recorders of the
 unexpected cases that asked for plots. Each record is re-judged here from
 its data, so the verdict never depends on where the case ran. Progress goes
-to stderr. Raises only ``RuntimeError`` when Ray is asked for and missing.
+to stderr. With ``franka`` (a :class:`~.run_case_franka.FrankaTarget`) the
+cases run one at a time on that robot instead (:mod:`.run_case_franka`).
+Raises only ``RuntimeError`` when Ray is asked for and missing.
 """
 
 from __future__ import annotations
@@ -26,7 +28,8 @@ def _describe(r: dict[str, Any]) -> str:
 
 
 def run_campaign(cases: list[Case], jobs: int = 1, use_ray: bool = False, ray_address: str | None = None,
-                 progress: bool = True, stream: Path | None = None) -> tuple[list[CaseRecord], dict[str, Any]]:
+                 progress: bool = True, stream: Path | None = None,
+                 franka: Any = None) -> tuple[list[CaseRecord], dict[str, Any]]:
     """The judged records of ``cases`` (in order) and ``{case_id: recorder}`` for plots.
 
     With ``stream``, every record is appended to that JSON-lines file as it
@@ -46,7 +49,12 @@ def run_campaign(cases: list[Case], jobs: int = 1, use_ray: bool = False, ray_ad
         if tick is not None:
             tick(r)
 
-    raw = run_tasks(run_case, cases, jobs=jobs, use_ray=use_ray, ray_address=ray_address, on_result=arrived)
+    if franka is not None:
+        from .run_case_franka import run_franka_cases
+
+        raw = run_franka_cases(cases, franka, on_result=arrived)
+    else:
+        raw = run_tasks(run_case, cases, jobs=jobs, use_ray=use_ray, ray_address=ray_address, on_result=arrived)
     recorders: dict[str, Any] = {}
     records = []
     for r in raw:

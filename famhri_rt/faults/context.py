@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from .command_log import CommandLog
 from .stop_log import StopLog
 
 
@@ -35,7 +36,7 @@ class FaultContext:
     executor: Any
     sensors: Any
     perception: Any
-    log: StopLog
+    log: StopLog | CommandLog
     plan: str
     variant: int
     rng: np.random.Generator

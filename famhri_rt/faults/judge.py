@@ -5,12 +5,16 @@ A record is as expected when all of these hold:
 - the fault was injected (its moment came, the hook existed) and the case ran
   without an error of the campaign's own;
 - ``complete`` rows: the run completed with no fault, every intended effect
-  held and, for ``retarget`` rows, a step was re-compiled;
+  held (on the simulated Panda only: a real robot has no ground truth, so on
+  the Franka effects are not judged) and, for ``retarget`` rows, a step was
+  re-compiled;
 - ``stop`` rows: the first fault is one of the row's codes, raised at or after
   the injection (within ``within_ticks`` of it when the row says so); the
   stop reached rest within the brake bound; no commanded limit was broken
   during it; nothing unplanned was touched during it;
-- the run's log is complete.
+- the run's log is complete;
+- on the Franka: the robot made no reflex (no FLT526 in the run or its stop;
+  the stop is held to the FR3's brake bound and limits, in the record).
 
 :func:`judge` returns the verdict and the reasons it is not met, in words;
 it reads only the record, so it can be tested on fixed records. Never raises.
@@ -36,7 +40,7 @@ def reasons(rec: CaseRecord, exp: Expectation) -> list[str]:
             why.append(f"expected to complete, stopped with {', '.join(rec.codes) or 'no fault'}")
         elif rec.codes:
             why.append(f"completed but raised {', '.join(rec.codes)}")
-        if rec.completed and not rec.effects_held:
+        if rec.completed and rec.robot == "sim" and not rec.effects_held:
             why.append("effects did not hold: " + "; ".join(rec.failed_effects))
         if exp.retarget and rec.retargeted == 0:
             why.append("no step was re-targeted")
@@ -54,6 +58,9 @@ def reasons(rec: CaseRecord, exp: Expectation) -> list[str]:
         why.extend(stop_reasons(rec))
     if not rec.log_complete:
         why.append("the run's log is incomplete")
+    reflexes = int(rec.franka.get("reflexes", 0) or 0)
+    if reflexes:
+        why.append(f"{reflexes} robot reflex(es) (FLT526)")
     return why
 
 

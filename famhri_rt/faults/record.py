@@ -14,7 +14,16 @@
 - whether the run's log is complete (every tick recorded, a stop that ended
   at rest);
 - the verdict against the expectation table (:mod:`.judge`): ``as_expected``
-  and ``why`` not.
+  and ``why`` not;
+- ``robot``: ``sim`` (the MuJoCo Panda) or ``franka:HOST`` (an FR3 through
+  libfranka, :mod:`.run_case_franka`), and for the Franka ``franka``: what the
+  robot gives, with no ground truth to judge effects by: ``reflexes`` (FLT526
+  in the run's faults and the stop's), ``stop_ticks`` and ``stop_robot_s`` (the
+  stop in control ticks and in the robot's clock, the sum of ``readOnce``'s
+  ``Duration``), ``missed_states`` (states the loop never read),
+  ``success_rate_min``, ``sim_lost_commands`` (franka-sim's own count for the
+  case), ``part`` and ``gripper_object_width`` (the plan part run, and the width
+  franka-sim was started with).
 """
 
 from __future__ import annotations
@@ -59,6 +68,8 @@ class CaseRecord:
     duration_s: float = 0.0
     wall_s: float = 0.0
     error: str | None = None
+    robot: str = "sim"
+    franka: dict[str, Any] = field(default_factory=dict)
     as_expected: bool = False
     why: list[str] = field(default_factory=list)
 

@@ -105,8 +105,11 @@ class StopKinematics:
     ratio: dict[str, float]
 
 
-def stop_kinematics(log: StopLog, start: int, end: int, limits: Any) -> StopKinematics:
+def stop_kinematics(log: Any, start: int, end: int, limits: Any) -> StopKinematics:
     """Commanded speed, acceleration, jerk maxima over ticks ``start..end`` (inclusive), against ``limits``.
+
+    ``log``: anything with the per-tick commanded ``dq`` and the period ``dt``: a :class:`StopLog`, or on
+    the Franka the executor's :class:`~.command_log.CommandLog`.
 
     Two ticks before ``start`` seed the differences, so the step from the last
     command of the run into the brake counts as part of the stop.

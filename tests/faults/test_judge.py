@@ -136,3 +136,25 @@ def test_a_rows_variant_applies_to_the_cases_injected_that_way() -> None:
     elbow = _stopped("push_hard", "FLT522")
     elbow.injection = {"link": "panda_link4"}
     assert not judge(elbow).as_expected and "expected to complete" in elbow.why[0]
+
+
+def test_on_the_franka_effects_are_not_judged_but_a_reflex_always_is() -> None:
+    robot = dict(robot="franka:127.0.0.1", brake_bound_s=0.59)
+    assert judge(_completed("sensor_noise", effects_held=False, **robot)).as_expected  # no ground truth there
+    reflex = judge(_stopped("hard_overrun", "FLT510", franka={"reflexes": 1}, **robot))
+    assert not reflex.as_expected and reflex.why == ["1 robot reflex(es) (FLT526)"]
+    assert judge(_stopped("hard_overrun", "FLT510", stop_s=0.5, franka={"reflexes": 0}, **robot)).as_expected
+
+
+def test_the_franka_parts_split_by_grasped_object_and_find_each_moment() -> None:
+    from types import SimpleNamespace as NS
+
+    from famhri_rt.faults.franka_parts import moment_part, plan_parts
+
+    kinds = [("OpenGripper", None), ("Pick", "fruit_1"), ("CloseGripper", None), ("Put", None), ("OpenGripper", None),
+             ("Pick", "cup_1"), ("CloseGripper", None), ("Pour", None)]
+    plan = NS(steps=[type(k, (), {"target": t})() for k, t in kinds])
+    parts = plan_parts([{"n": i} for i in range(len(kinds))], plan)
+    assert [(p.first, p.grasped, len(p.steps)) for p in parts] == [(0, "fruit_1", 5), (5, "cup_1", 3)]
+    assert {m: moment_part(parts, m).index for m in ("rest", "approach", "grasp", "carry", "place", "pour")} == {
+        "rest": 0, "approach": 0, "grasp": 0, "carry": 0, "place": 0, "pour": 1}
