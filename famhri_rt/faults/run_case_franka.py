@@ -269,6 +269,11 @@ def run_franka_cases(cases: list[Case], target: FrankaTarget,
         if key not in runs:
             runs[key] = _prepare(*key)
             stages.extend((runs[key], p, []) for p in runs[key].parts)
+        if 0 not in runs[key].scenes:
+            rec = _new_record(case, target, bound)
+            rec.error = runs[key].why_no_scene.get(0, "no scene")
+            done(i, rec)
+            continue
         part = moment_part(runs[key].parts, case.moment)
         if part is None:  # the moment never comes: judged as not injected
             done(i, _new_record(case, target, bound))
