@@ -34,9 +34,11 @@ with steal, reported apart; they still count). The unit is
 start and one at the end of the benchmark.
 
 ``--estops N`` then makes N e-stops through ``POST /estop`` at random moments
-of ``move_to`` motions (one daemon, franka-sim with an empty hand) and reports
-for each the ticks from the request to the brake, the time to rest against
-the FR3 brake bound, stop violations and reflexes.
+of ``move_to`` motions (one daemon, franka-sim with an empty hand; see
+:func:`estops`) and reports for each the ticks from the request to the brake,
+the time to rest against the FR3 brake bound, the commanded joint speed where
+the stop began as a share of the move's top speed, stop violations and
+reflexes.
 """
 
 from __future__ import annotations
@@ -195,8 +197,8 @@ def run_one(command: str, seed: int, work: Path) -> dict[str, Any]:
                 daemon.close()
             rec["status_requests"] = count.value
             rec["sim_lost_commands"] = sim.lost_commands().lost_cycles
-        faults = r.get("result", {}).get("faults", []) if r.get("verified") else []
-        res = r.get("result") or {}
+        res = r if r.get("verified") else {}
+        faults = res.get("faults", [])
         rec.update(verified=bool(r.get("verified")), state=res.get("state"), faults=[f["code"] for f in faults],
                    fault_detail=[f.get("detail", "") for f in faults], metrics=res.get("metrics", {}))
         rec["reflexes"] = sum(f["code"] == "FLT526" for f in faults)
@@ -224,39 +226,48 @@ def _merge(out: dict[str, Any], ms: list[dict[str, Any]]) -> None:
         out[k] = max(vals(k), default=None)
 
 
-def estops(n: int, work: Path, rng: random.Random) -> list[dict[str, Any]]:
-    """``n`` e-stops at random moments of ``move_to`` motions through one daemon (see the module docstring)."""
+def estops(n: int, work: Path, rng: random.Random) -> dict[str, Any]:
+    """``n`` e-stops through ``POST /estop`` during ``move_to`` motions of one daemon (see the module docstring).
+
+    The moves go from ``cup_1`` to ``plate_2`` (about 0.5 m): one complete move measures the move's duration
+    and its top commanded joint speed; then each e-stop is a complete move back to ``cup_1`` and a move to
+    ``plate_2`` stopped at a random share (0.15-0.85) of that duration after it started running, the first
+    at 0.5 (mid-move, at cruise speed). Each row: the ticks from the request to the first brake tick, the time
+    from the fault to rest against the FR3 brake bound, the commanded joint speed where the stop began as a
+    share of the complete move's top speed, stop violations, reflexes."""
     from famhri_rt.motion.brake import brake_time_bound
     from famhri_rt.robots.franka_sim_process import FrankaSimServer, cpus_off_loop
     from famhri_rt.safety.limits import FR3
 
     bound = brake_time_bound(FR3)
-    scene_file = ROOT / "examples" / "scene.json"
-    targets = ["plate_1", "plate_2", "cup_1", "cup_2", "fruit_1", "fruit_2"]
-    rows = []
+    home, away = [{"action": "move_to", "target": "cup_1"}], [{"action": "move_to", "target": "plate_2"}]
+    rows: list[dict[str, Any]] = []
     with FrankaSimServer(cpus=cpus_off_loop()) as sim:
-        daemon = Daemon(scene_file, work / "estops.log")
+        daemon = Daemon(ROOT / "examples" / "scene.json", work / "estops.log")
         try:
+            daemon.run(home)
+            ref = daemon.run(away)
+            duration, top = float(ref["metrics"]["duration_s"]), float(ref["speed"]["dq_peak"])
             for i in range(n):
-                target = targets[i % len(targets)]
-                delay = rng.uniform(0.3, 1.5)
-                r = daemon.run([{"action": "move_to", "target": target}], estop_after_s=delay)
-                res = r.get("result") or {}
-                faults = res.get("faults", [])
-                stop = res.get("stop") or {}
-                f0 = faults[0] if faults else {}
-                row = {"target": target, "delay_s": round(delay, 3), "faults": [f["code"] for f in faults],
-                       "brake_ticks": (f0.get("tick", 0) - f0.get("values", {}).get("requested_tick", f0.get("tick", 0)))
-                       if f0 else None,
-                       "rest_s": stop.get("rest_s"), "bound_s": round(bound, 4),
-                       "stop_violations": len(res.get("stop_violations", [])),
-                       "reflexes": sum(f["code"] == "FLT526" for f in faults)}
-                rows.append(row)
-                _http("POST", "/reset")  # after an e-stop (and a reflex, if one came) the daemon is stopped
+                daemon.run(home)
+                share = 0.5 if i == 0 else rng.uniform(0.15, 0.85)
+                r = daemon.run(away, estop_after_s=share * duration)
+                stop, faults = r.get("stop") or {}, r.get("faults", [])
+                requested, at = stop.get("requested_tick"), (r.get("speed") or {}).get("dq_at_stop")
+                rows.append({"moment": round(share, 3), "faults": [f["code"] for f in faults],
+                             "request_to_brake_ticks": None if requested is None else stop["start_tick"] - requested,
+                             "rest_s": stop.get("rest_s"), "within_bound": (stop.get("rest_s") or 1e9) <= bound,
+                             "speed_share_of_top": None if at is None else round(at / top, 3),
+                             "stop_violations": len(r.get("stop_violations", [])),
+                             "reflexes": sum(f["code"] == "FLT526" for f in faults)})
+                _http("POST", "/reset")  # an e-stop (or a reflex) leaves the daemon stopped
         finally:
             daemon.close()
-        rows.append({"sim_lost_commands": sim.lost_commands().lost_cycles})
-    return rows
+        lost = sim.lost_commands().lost_cycles
+    return {"rows": rows, "bound_s": round(bound, 4), "move_s": duration, "top_dq": top, "sim_lost_commands": lost,
+            "reflexes": sum(r["reflexes"] for r in rows),
+            "worst_request_to_brake_ticks": max((r["request_to_brake_ticks"] or 0 for r in rows), default=None),
+            "max_speed_share": max((r["speed_share_of_top"] or 0.0 for r in rows), default=None)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -284,7 +295,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"[{len(runs)}/{total}] {command} seed {seed}: completed {run['completed']} reflexes "
                   f"{run['reflexes']} success_rate_min {run.get('success_rate_min')} faults "
                   f"{[p['faults'] for p in run['parts']]}", file=sys.stderr, flush=True)
-    stops = estops(args.estops, work, random.Random(21)) if args.estops else []
+    stops = estops(args.estops, work, random.Random(21)) if args.estops else None
     unit1 = measure_unit_us()
     unit = (unit0 + unit1) / 2 if unit0 and unit1 else None
     def agg(k: str, f: Any) -> Any:

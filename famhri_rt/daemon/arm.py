@@ -38,7 +38,7 @@ import numpy as np
 from famhri_rt.executor.executor import ExecutionResult
 from famhri_rt.executor.recorder import Recorder
 
-from .shared import F_RUN, F_TRANSIT, STEP_SHIFT, SceneSlot, Snapshot, StopLatch, TickRing
+from .shared import F_BRAKE, F_RUN, F_TRANSIT, STEP_SHIFT, SceneSlot, Snapshot, StopLatch, TickRing
 from .tick_stats import TickStats
 
 #: Seconds between two drains of the tick ring.
@@ -70,6 +70,7 @@ class Arm:
 
         self.on_event = on_event or (lambda kind, payload: None)
         self.spec = cell
+        self.last_speed: dict[str, float | int | None] = {}  # the last run's commanded joint speed (run_speed)
         self.cell = cell.daemon()  # ValueError for a spec that cannot be built (before any process starts)
         ctx = mp.get_context("spawn")
         self.ring, self.slot, self.latch = TickRing(ctx), SceneSlot(ctx), StopLatch(ctx)
@@ -179,6 +180,7 @@ class Arm:
         while self._drained < run["summary"]["last_tick"] - 1 and self.alive:  # the run's last rows
             time.sleep(DRAIN_PERIOD)
         self._run = None
+        self.last_speed = run_speed(run["rows"])
         return _result(run["summary"], run["rows"])
 
     def reset_scene(self, scenario: str | None, seed: int | None, timeout: float = 120.0) -> str | None:
@@ -291,6 +293,18 @@ class Arm:
                     self.slot.put(scene)
                 self.latest_scene = scene
             time.sleep(max(0.0, SCENE_PERIOD - (time.monotonic() - t0)))
+
+
+def run_speed(chunks: list[np.ndarray]) -> dict[str, float | int | None]:
+    """A run's commanded joint speed (rad/s; ``max_j |dq_j|`` per tick): ``dq_peak`` over its ticks before
+    any stop, and where it stopped ``dq_at_stop`` (the last tick before the first brake tick) and
+    ``brake_ticks`` (None and 0 otherwise)."""
+    rows = np.concatenate(chunks) if chunks else np.empty((0, 26))
+    brake = (rows[:, 4].astype(int) & F_BRAKE) != 0
+    first = int(np.argmax(brake)) if brake.any() else len(rows)
+    speed = np.max(np.abs(rows[:first, 13:20]), axis=1) if first else np.zeros(0)
+    return {"dq_peak": float(speed.max()) if len(speed) else None,
+            "dq_at_stop": float(speed[-1]) if brake.any() and len(speed) else None, "brake_ticks": int(brake.sum())}
 
 
 def _result(summary: dict[str, Any], chunks: list[np.ndarray]) -> ExecutionResult:

@@ -304,7 +304,8 @@ class Orchestrator:
             job.result = {"state": "completed" if run.completed else "stopped", "steps_done": run.steps_done,
                           "steps": len(plan.steps), "faults": [f.to_json() for f in run.faults],
                           "stop_violations": [f.to_json() for f in run.stop_violations],
-                          "metrics": {**run.metrics, **cell.run_metrics()}, "effects": [v.to_json() for v in verdicts]}
+                          "metrics": {**run.metrics, **cell.run_metrics()}, "effects": [v.to_json() for v in verdicts],
+                          "stop": _stop_json(run), "speed": self.arm.last_speed}
             job.state = job.result["state"]
         except ArmError as exc:
             job.state, job.error = "failed", str(exc)
@@ -414,3 +415,14 @@ class Orchestrator:
         codes = ", ".join(f"{f['code']} {f.get('detail', '')}".strip() for f in faults if isinstance(f, dict))
         return f"{job.kind} {job.id} ended {job.state}" + (f" ({codes})" if codes else "")
 
+
+def _stop_json(run: Any, dt: float = 0.001) -> dict[str, Any] | None:
+    """A stopped run's stop: the fault's tick, the tick the stop was requested at (an external stop), the
+    first brake tick, the tick the command came to rest and its time from the fault (s)."""
+    if run.stop is None:
+        return None
+    f, rest = run.stop.fault, run.stop.rest_tick
+    requested = f.values.get("requested_tick") if f.values else None
+    return {"code": f.code, "fault_tick": int(f.tick), "requested_tick": None if requested is None else int(requested),
+            "start_tick": int(run.stop.start_tick), "rest_tick": None if rest is None else int(rest),
+            "rest_s": None if rest is None else round((int(rest) - int(f.tick)) * dt, 4)}

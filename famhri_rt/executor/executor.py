@@ -355,6 +355,14 @@ class Executor:
         if out.fault is None:
             c = out.command
             self.robot.write_command(JointCommand(c.q, c.dq))
+        elif self.robot_paced:
+            # No command for this cycle: stepping would send the last one again, a waypoint that stands still
+            # for a period (libfranka's velocity-discontinuity reflex). The safe stop starts now, in this
+            # cycle, from the robot's own commanded state, and its first command is this cycle's.
+            m = self.measured
+            if m is not None and m.dq_commanded is not None:
+                self.ctrl.catch_up(0, JointCommandState(m.q_commanded, m.dq_commanded, m.ddq_commanded))
+            raise _Stopped(out.fault)
         compute = now() - t0
         injected = k in inj.overrun_ticks
         if injected and cfg.paced:
