@@ -232,7 +232,7 @@ def estops(n: int, work: Path, rng: random.Random) -> dict[str, Any]:
     The moves go from ``cup_1`` to ``plate_2`` (about 0.5 m): one complete move measures the move's duration
     and its top commanded joint speed; then each e-stop is a complete move back to ``cup_1`` and a move to
     ``plate_2`` stopped at a random share (0.15-0.85) of that duration after it started running, the first
-    at 0.5 (mid-move, at cruise speed). Each row: the ticks from the request to the first brake tick, the time
+    when the complete move had its top speed. Each row: the ticks from the request to the first brake tick, the time
     from the fault to rest against the FR3 brake bound, the commanded joint speed where the stop began as a
     share of the complete move's top speed, stop violations, reflexes."""
     from famhri_rt.motion.brake import brake_time_bound
@@ -248,9 +248,10 @@ def estops(n: int, work: Path, rng: random.Random) -> dict[str, Any]:
             daemon.run(home)
             ref = daemon.run(away)
             duration, top = float(ref["metrics"]["duration_s"]), float(ref["speed"]["dq_peak"])
+            peak_share = float(ref["speed"]["peak_at_s"]) / duration
             for i in range(n):
                 daemon.run(home)
-                share = 0.5 if i == 0 else rng.uniform(0.15, 0.85)
+                share = peak_share if i == 0 else rng.uniform(0.15, 0.85)
                 r = daemon.run(away, estop_after_s=share * duration)
                 stop, faults = r.get("stop") or {}, r.get("faults", [])
                 requested, at = stop.get("requested_tick"), (r.get("speed") or {}).get("dq_at_stop")

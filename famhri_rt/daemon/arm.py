@@ -297,13 +297,15 @@ class Arm:
 
 def run_speed(chunks: list[np.ndarray]) -> dict[str, float | int | None]:
     """A run's commanded joint speed (rad/s; ``max_j |dq_j|`` per tick): ``dq_peak`` over its ticks before
-    any stop, and where it stopped ``dq_at_stop`` (the last tick before the first brake tick) and
+    any stop and when it came (``peak_at_s``, s after the run's first tick), and where it stopped ``dq_at_stop`` (the last tick before the first brake tick) and
     ``brake_ticks`` (None and 0 otherwise)."""
     rows = np.concatenate(chunks) if chunks else np.empty((0, 26))
     brake = (rows[:, 4].astype(int) & F_BRAKE) != 0
     first = int(np.argmax(brake)) if brake.any() else len(rows)
     speed = np.max(np.abs(rows[:first, 13:20]), axis=1) if first else np.zeros(0)
-    return {"dq_peak": float(speed.max()) if len(speed) else None,
+    peak = int(np.argmax(speed)) if len(speed) else None
+    return {"dq_peak": float(speed[peak]) if peak is not None else None,
+            "peak_at_s": float(rows[peak, 1] - rows[0, 1]) if peak is not None else None,
             "dq_at_stop": float(speed[-1]) if brake.any() and len(speed) else None, "brake_ticks": int(brake.sum())}
 
 
