@@ -5,7 +5,9 @@
 For every appendix command and seed (8 x 3 by default) the MuJoCo scenario of
 the command is built for the seed and its scene exported: that is the scene
 model the Franka path runs on (``--scene``). The command's plan is split into
-*parts*, one per grasped object: franka-sim's gripper is kinematic with one
+*parts*, one per grasped object (:func:`famhri_rt.faults.franka_parts.plan_parts`; a ``swap``, which grasps both
+its objects in one step, is first written as its three pick-and-place moves,
+:func:`~famhri_rt.faults.franka_parts.expand_swaps`): franka-sim's gripper is kinematic with one
 object width set at start (the grasped object's ``horizontal_extent``), so a
 plan that grasps two different objects runs as separate motion runs with
 franka-sim restarted between them. A part that grasps nothing more than the
@@ -93,22 +95,6 @@ def _steal_s() -> float:
     return int(fields[8]) / os.sysconf("SC_CLK_TCK") if len(fields) > 8 else 0.0
 
 
-def parts_of(steps: list[dict[str, Any]], plan: Any) -> list[tuple[list[dict[str, Any]], str | None]]:
-    """Split the plan's JSON steps into runs with one grasped object each: ``[(steps, object id or None)]``.
-
-    ``plan`` is the analysed, pixel-bound plan (its steps in the order of ``steps``); a new part starts at a
-    ``Pick`` of an object other than the current part's."""
-    parts: list[tuple[list[dict[str, Any]], str | None]] = [([], None)]
-    for raw, step in zip(steps, plan.steps):
-        target = getattr(step, "target", None) if type(step).__name__ == "Pick" else None
-        if isinstance(target, str) and parts[-1][1] not in (None, target):
-            parts.append(([], target))
-        elif isinstance(target, str):
-            parts[-1] = (parts[-1][0], target)
-        parts[-1][0].append(raw)
-    return parts
-
-
 class Daemon:
     """``famhri serve --robot franka:127.0.0.1 --arm fr3 --scene FILE`` as a child process."""
 
@@ -161,13 +147,14 @@ def run_one(command: str, seed: int, work: Path) -> dict[str, Any]:
     from famhri_rt.appendix import COMMANDS
     from famhri_rt.dsl.analysis import analyse
     from famhri_rt.dsl.bind import bind_pixels
+    from famhri_rt.faults.franka_parts import expand_swaps, plan_parts
     from famhri_rt.robots.franka_sim_process import FrankaSimServer, cpus_off_loop
     from famhri_rt.sim.executor_channels import SimChannels
     from famhri_rt.sim.world import build_world
 
     scenario, build = COMMANDS[command]
     scene = SimChannels(build_world(scenario, seed)).latest()
-    steps = build(scene)
+    steps = expand_swaps(build(scene), scene)  # a swap grasps two objects in one step: its three moves
     analysis = analyse(json.dumps(steps), scene)
     out: dict[str, Any] = {"command": command, "seed": seed, "parts": [], "completed": False, "reflexes": 0}
     if not analysis.ok or analysis.plan is None:
@@ -176,7 +163,8 @@ def run_one(command: str, seed: int, work: Path) -> dict[str, Any]:
     scene_file = work / f"{command}-{seed}-0.json"
     scene_file.write_text(scene.model_dump_json())
     steal0, completed = _steal_s(), True
-    for i, (part, obj) in enumerate(parts_of(steps, bind_pixels(analysis.plan, scene))):
+    for i, part_of in enumerate(plan_parts(steps, bind_pixels(analysis.plan, scene))):
+        part, obj = list(part_of.steps), part_of.grasped
         o = scene.object(obj) if obj else None
         width = round(o.horizontal_extent, 4) if o is not None else None
         rec: dict[str, Any] = {"steps": len(part), "object": obj, "gripper_object_width": width}

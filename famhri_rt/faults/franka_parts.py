@@ -2,7 +2,7 @@
 
 franka-sim's gripper is kinematic, with *one* object width set when it starts (the grasped object's
 ``horizontal_extent``, m), so a plan that grasps two different objects runs as separate motion runs with
-franka-sim restarted in between (as ``benchmarks/bench_franka.py`` does). :func:`plan_parts` splits the
+franka-sim restarted in between (``benchmarks/bench_franka.py`` uses it too). :func:`plan_parts` splits the
 plan's JSON steps: a new part starts at a ``Pick`` of an object other than the current part's; a part
 that grasps nothing more than the one before stays with it.
 
@@ -22,7 +22,12 @@ place      ``Put``, ``Swap``, ``OpenGripper`` after the first step
 pour       ``Pour``
 =========  =====================================================================
 
-Never raises.
+A ``Swap`` grasps two objects within one step, so it cannot be split there: :func:`expand_swaps` first
+writes it as the three pick-and-place moves it stands for (``a`` to a free table spot, ``b`` to where ``a``
+was, ``a`` to where ``b`` was), each place a table pixel of the robot camera, as ``put_this_there`` gives
+it. The parts of a plan that has no ``Swap`` are unchanged.
+
+Never raises, but :func:`expand_swaps` needs a scene with a robot camera.
 """
 
 from __future__ import annotations
@@ -46,6 +51,31 @@ class PlanPart:
     steps: tuple[dict[str, Any], ...]
     kinds: tuple[str, ...]
     grasped: str | None
+
+
+def expand_swaps(steps: list[dict[str, Any]], scene: Any) -> list[dict[str, Any]]:
+    """``steps`` (JSON) with every ``swap`` (``{"action": "swap", "a": ..., "b": ...}``) written as its three
+    pick-and-place moves (see the module docstring); the spots from ``scene`` as it is at the start."""
+    from famhri_rt.dsl.state import initial_state
+    from famhri_rt.skills.free_spot import free_spot
+
+    def pixel(x: float, y: float) -> list[list[float]]:
+        uv = scene.camera.project((x, y, scene.table_height))
+        return [[round(float(uv[0]), 1), round(float(uv[1]), 1)]]
+
+    def move(obj: str, to: list[list[float]]) -> list[dict[str, Any]]:
+        return [{"action": "pick", "target": obj}, {"action": "close_gripper"}, {"Put": to}, {"action": "open_gripper"}]
+
+    out: list[dict[str, Any]] = []
+    for step in steps:
+        if step.get("action") != "swap":
+            out.append(step)
+            continue
+        a, b = step["a"], step["b"]
+        pa, pb = scene.object(a).position, scene.object(b).position
+        spot = free_spot(initial_state(scene), scene, a, gap=0.05, avoid=((pb[0], pb[1]),))
+        out += move(a, pixel(*spot)) + move(b, pixel(pa[0], pa[1])) + move(a, pixel(pb[0], pb[1]))
+    return out
 
 
 def plan_parts(steps: list[dict[str, Any]], plan: Any) -> list[PlanPart]:

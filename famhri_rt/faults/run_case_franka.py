@@ -14,7 +14,7 @@ Composition (a composition root, like :mod:`.run_case` for the MuJoCo Panda):
 - on ``127.0.0.1`` the campaign runs franka-sim itself (:class:`FrankaSimServer`, off the loop's CPU,
   both enforcement flags) with the part's object width; one franka-sim and one session serve every case
   of consecutive parts of the same width, and franka-sim restarts (a new session) when the width changes.
-  A taken port (another developer's franka-sim) is waited out, :data:`PORT_BUSY_WAIT_S` at a time. On
+  A taken port (another developer's franka-sim) is waited out, up to :data:`PORT_BUSY_WAIT_S`. On
   another host the robot is used as it is (no width, no lost-command count).
 
 Every case starts alike: after a robot abort (FLT526) ``arm.recover()``, the fingers opened, and a
@@ -57,9 +57,8 @@ FRANKA_FAULTS: tuple[str, ...] = ("single_overrun", "consecutive_misses", "hard_
                                   "request_stop")
 #: Hosts on which the campaign runs franka-sim itself.
 LOCAL_HOSTS: tuple[str, ...] = ("127.0.0.1", "localhost")
-#: Seconds to wait when franka-sim's port is taken (someone else's franka-sim), and how often to try.
-PORT_BUSY_WAIT_S = 30.0
-PORT_BUSY_TRIES = 20
+#: Seconds to wait while franka-sim's port is taken (someone else's franka-sim).
+PORT_BUSY_WAIT_S = 600.0
 OPEN_WIDTH = 0.075  # m: the fingers count as open above this
 REST_MEASURED = 5e-3  # rad/s: the arm counts as at rest at the end when every measured joint is slower
 
@@ -212,22 +211,11 @@ class _Robot:
 
 def _start_franka_sim(width: float | None) -> Any:
     """franka-sim with ``width`` off the loop's CPU; a taken port is waited out (never killed)."""
-    import sys
-
-    from famhri_rt.robots.franka_sim_errors import FrankaSimPortBusy
     from famhri_rt.robots.franka_sim_process import FrankaSimServer, cpus_off_loop
 
-    for attempt in range(PORT_BUSY_TRIES):
-        sim = FrankaSimServer(gripper_object_width=width, cpus=cpus_off_loop())
-        try:
-            sim.start()
-            return sim
-        except FrankaSimPortBusy as exc:
-            if attempt == PORT_BUSY_TRIES - 1:
-                raise
-            sys.stderr.write(f"famhri faults: franka-sim's port is taken ({exc}); waiting {PORT_BUSY_WAIT_S:g} s\n")
-            time.sleep(PORT_BUSY_WAIT_S)
-    raise AssertionError("unreachable")
+    sim = FrankaSimServer(gripper_object_width=width, cpus=cpus_off_loop())
+    sim.start(wait_for_ports_s=PORT_BUSY_WAIT_S)
+    return sim
 
 
 def _analyse(run: _PlanRun, part: PlanPart, cfg: Any) -> Any:
