@@ -135,8 +135,10 @@ def _status(client: DaemonClient, args: argparse.Namespace, out: IO[str]) -> int
     out.write(f"state {s.get('state')}{' (E-STOPPED)' if s.get('estopped') else ''}; interaction "
               f"{s.get('interaction') or '-'}; run {s.get('run') or '-'}"
               f"{'' if s.get('loop_alive', True) else '; the control loop is NOT running'}\n")
-    out.write(f"scene {s.get('scenario')} seed {s.get('seed')}; tick {s.get('tick')}; "
-              f"up {_num(s.get('uptime_s'), '.1f')} s\n")
+    where = (f"robot {s['robot']}, scene file {s.get('scene_file')}" if s.get("scene_file")
+             else f"scene {s.get('scenario')} seed {s.get('seed')}")
+    abort = f"; robot abort: {s['robot_abort']}" if s.get("robot_abort") else ""
+    out.write(f"{where}; tick {s.get('tick')}; up {_num(s.get('uptime_s'), '.1f')} s{abort}\n")
     ticks = s.get("ticks") or {}
     out.write(f"loop: {_loop_line(ticks)}\n")
     if s.get("scheduling"):
