@@ -63,7 +63,6 @@ def run(args: argparse.Namespace) -> int:
     from famhri_rt.sim.executor_channels import SimChannels
     from famhri_rt.sim.judge import Judge
     from famhri_rt.sim.world import build_world
-    from famhri_rt.skills.reachability import ReachabilityCheck
 
     try:
         text = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text(encoding="utf-8-sig")
@@ -89,14 +88,8 @@ def run(args: argparse.Namespace) -> int:
     channels = SimChannels(world)
     scene = channels.latest()
     name = "<stdin>" if args.plan == "-" else args.plan
-    result = analyse(text, scene, extra_checks=[ReachabilityCheck(cfg.skills)])
-    diags = [d.as_dict() for d in result.diagnostics]
-    if not result.ok or result.plan is None:
-        if args.json:
-            print(json.dumps(_outcome(False, False, [], diags, [], {})))
-        else:
-            print(to_text(result.diagnostics, name))
-            print("refused: the plan has errors; nothing moved")
+    result, diags = _verify(args, text, scene, cfg)
+    if result is None:
         return 1
     if result.diagnostics and not args.json:
         print(to_text(result.diagnostics, name))
@@ -139,6 +132,23 @@ def run(args: argparse.Namespace) -> int:
     return 0 if success else 1
 
 
+def _verify(args: argparse.Namespace, text: str, scene: Any, cfg: Any) -> tuple[Any, list[dict[str, Any]]]:
+    """The plan verified against ``scene`` (the static verifier and the kinematic pass under ``cfg.arm``'s
+    limits) and its diagnostics; ``(None, diagnostics)`` when it is refused, which is printed here."""
+    from famhri_rt.skills.reachability import ReachabilityCheck
+
+    result = analyse(text, scene, extra_checks=[ReachabilityCheck(cfg.skills, arm=cfg.arm)])
+    diags = [d.as_dict() for d in result.diagnostics]
+    if result.ok and result.plan is not None:
+        return result, diags
+    if args.json:
+        print(json.dumps(_outcome(False, False, [], diags, [], {})))
+    else:
+        print(to_text(result.diagnostics, "<stdin>" if args.plan == "-" else args.plan))
+        print("refused: the plan has errors; nothing moved")
+    return None, diags
+
+
 def robot_option(robot: str, arm_name: str | None) -> tuple[str | None, Any] | str:
     """``(host or None, arm model)`` from ``--robot`` and ``--arm``, or the usage error (exit 2)."""
     from famhri_rt.safety.limits import arm_model
@@ -161,7 +171,6 @@ def _run_franka(args: argparse.Namespace, text: str, host: str, cfg: Any) -> int
     from famhri_rt.robots.franka import FrankaUnavailable
     from famhri_rt.robots.franka_session import franka_metrics, open_session
     from famhri_rt.robots.joint_move import JointMoveRefused
-    from famhri_rt.skills.reachability import ReachabilityCheck
     from famhri_rt.speed_unit import measure_unit_us
 
     if args.scene is None:
@@ -173,15 +182,8 @@ def _run_franka(args: argparse.Namespace, text: str, host: str, cfg: Any) -> int
     except Exception as exc:  # SceneError, OSError: the message names the file and the field
         print(f"famhri run-plan: --scene: {exc}", file=sys.stderr)
         return 2
-    name = "<stdin>" if args.plan == "-" else args.plan
-    result = analyse(text, scene, extra_checks=[ReachabilityCheck(cfg.skills, arm=cfg.arm)])
-    diags = [d.as_dict() for d in result.diagnostics]
-    if not result.ok or result.plan is None:
-        if args.json:
-            print(json.dumps(_outcome(False, False, [], diags, [], {})))
-        else:
-            print(to_text(result.diagnostics, name))
-            print("refused: the plan has errors; nothing moved")
+    result, diags = _verify(args, text, scene, cfg)
+    if result is None:
         return 1
     unit = measure_unit_us()
     print(f"connecting to the FR3 at {host} ...", file=sys.stderr)

@@ -40,7 +40,7 @@ from .catalog import FAULT_TYPES
 from .context import FaultContext, case_rng
 from .judge import judge
 from .record import CaseRecord
-from .stop_log import StopLog, stop_kinematics
+from .stop_log import StopLog, record_stop_kinematics, stop_kinematics
 from .trigger import MomentTrigger
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -183,15 +183,8 @@ def _stop(rec: CaseRecord, result: Any, ex: Any, ctx: FaultContext, log: StopLog
     if rest is not None:
         rec.stop_s = round((int(rest) - start) * dt, 4)
     end = int(rest) if rest is not None else log.ticks - 1
-    kin = stop_kinematics(log, int(result.stop.start_tick), end, PANDA)
-    rec.max_dq, rec.max_ddq, rec.max_dddq = ([round(float(v), 4) for v in x] for x in (kin.dq, kin.ddq, kin.dddq))
-    rec.limit_ratio = {k: round(v, 4) for k, v in kin.ratio.items()}
-    names = {"dq": ("velocity", kin.dq, PANDA.dq_max), "ddq": ("acceleration", kin.ddq, PANDA.ddq_max),
-             "dddq": ("jerk", kin.dddq, PANDA.dddq_max)}
-    for what, values, limit in names.values():
-        for j in np.flatnonzero(values > limit * (1.0 + 1e-6)):
-            rec.limit_violations.append(f"joint {j + 1} {what} {values[j]:.4g} > {limit[j]:.4g}")
-    rec.limit_violations.extend(f"{v.code} at tick {v.tick}" for v in result.stop_violations)
+    record_stop_kinematics(rec, stop_kinematics(log, int(result.stop.start_tick), end, PANDA), PANDA,
+                           result.stop_violations)
     seen: dict[tuple[str, str], float] = {}
     for c in log.contacts:
         if c.tick >= start:

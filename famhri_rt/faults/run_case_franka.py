@@ -49,7 +49,7 @@ from .context import FaultContext, case_rng
 from .franka_parts import PlanPart, moment_part, plan_parts
 from .judge import judge
 from .record import CaseRecord
-from .stop_log import stop_kinematics
+from .stop_log import record_stop_kinematics, stop_kinematics
 from .trigger import MomentTrigger
 
 #: The fault types that need no world or sensor: they act on the executor's LoopInjection or request_stop.
@@ -368,30 +368,20 @@ def _stop(rec: CaseRecord, result: Any, log: CommandLog, ticks: Any, limits: Any
     aborted = [int(f.tick) for f in [*result.faults, *result.stop_violations] if f.code == "FLT526"]
     if aborted:  # after a reflex the robot brakes by itself: what follows is measured, not commanded
         end = min(end, min(aborted) - 1)
-    kin = stop_kinematics(log, int(result.stop.start_tick), end, limits)
-    rec.max_dq, rec.max_ddq, rec.max_dddq = ([round(float(v), 4) for v in x] for x in (kin.dq, kin.ddq, kin.dddq))
-    rec.limit_ratio = {k: round(v, 4) for k, v in kin.ratio.items()}
-    names = {"dq": ("velocity", kin.dq, limits.dq_max), "ddq": ("acceleration", kin.ddq, limits.ddq_max),
-             "dddq": ("jerk", kin.dddq, limits.dddq_max)}
-    for what, values, limit in names.values():
-        for j in np.flatnonzero(values > limit * (1.0 + 1e-6)):
-            rec.limit_violations.append(f"joint {j + 1} {what} {values[j]:.4g} > {limit[j]:.4g}")
-    rec.limit_violations.extend(f"{v.code} at tick {v.tick}" for v in result.stop_violations)
+    record_stop_kinematics(rec, stop_kinematics(log, int(result.stop.start_tick), end, limits), limits,
+                           result.stop_violations)
 
 
 def _robot_figures(rec: CaseRecord, result: Any, arm: Any, lost: int | None) -> None:
     """Reflexes, missed states, libfranka's success rate, franka-sim's lost commands, the final state."""
     from famhri_rt.kinematics.panda import PandaKinematics
-    from famhri_rt.robots.franka_session import WARM_CYCLES
+    from famhri_rt.robots.franka_session import cycle_figures
 
     codes = [f.code for f in result.faults] + [v.code for v in result.stop_violations]
-    period_ms = np.asarray(arm.ticks.period) * 1e3
-    rate = np.asarray(arm.ticks.success_rate)
-    warm = np.asarray(arm.ticks.motion_cycle) >= WARM_CYCLES
-    rec.franka.update(reflexes=codes.count("FLT526"), cycles=int(len(period_ms)),
-                      missed_states=int(round(float(np.maximum(period_ms - 1.0, 0.0).sum()))) if len(period_ms) else 0,
-                      success_rate_min=round(float(rate[warm].min()), 4) if warm.any() else None,
-                      sim_lost_commands=lost)
+    figures = cycle_figures(arm.ticks)
+    rate = figures["success_rate_min"]
+    rec.franka.update(reflexes=codes.count("FLT526"), cycles=figures["cycles"], missed_states=figures["missed_states"],
+                      success_rate_min=None if rate is None else round(rate, 4), sim_lost_commands=lost)
     st = arm.read_state()
     dq = float(np.max(np.abs(st.dq)))
     tcp = PandaKinematics().tcp_pose(st.q).translation

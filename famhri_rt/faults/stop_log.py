@@ -130,3 +130,16 @@ def stop_kinematics(log: Any, start: int, end: int, limits: Any) -> StopKinemati
     ratio = {"dq": float(np.max(m_dq / limits.dq_max)), "ddq": float(np.max(m_ddq / limits.ddq_max)),
              "dddq": float(np.max(m_dddq / limits.dddq_max))}
     return StopKinematics(m_dq, m_ddq, m_dddq, ratio)
+
+
+def record_stop_kinematics(rec: Any, kin: StopKinematics, limits: Any, stop_violations: list[Any]) -> None:
+    """Write a stop's peak commanded speed, acceleration and jerk into the case record ``rec``, their ratios to
+    ``limits``, every joint over its limit (1e-6 relative tolerance) and the executor's own stop violations."""
+    rec.max_dq, rec.max_ddq, rec.max_dddq = ([round(float(v), 4) for v in x] for x in (kin.dq, kin.ddq, kin.dddq))
+    rec.limit_ratio = {k: round(v, 4) for k, v in kin.ratio.items()}
+    names = {"dq": ("velocity", kin.dq, limits.dq_max), "ddq": ("acceleration", kin.ddq, limits.ddq_max),
+             "dddq": ("jerk", kin.dddq, limits.dddq_max)}
+    for what, values, limit in names.values():
+        for j in np.flatnonzero(values > limit * (1.0 + 1e-6)):
+            rec.limit_violations.append(f"joint {j + 1} {what} {values[j]:.4g} > {limit[j]:.4g}")
+    rec.limit_violations.extend(f"{v.code} at tick {v.tick}" for v in stop_violations)

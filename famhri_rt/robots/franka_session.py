@@ -192,16 +192,22 @@ def tracking_max_mm(log: TickLog) -> float | None:
     return worst * 1e3
 
 
-def franka_metrics(log: TickLog, unit_us: float | None = None) -> dict[str, Any]:
-    """The Franka figures of a cycle log (see the module docstring); ``None`` where there were no cycles."""
-    compute = np.asarray(log.compute) * 1e6
+def cycle_figures(log: TickLog) -> dict[str, Any]:
+    """``cycles``, ``success_rate_min`` (from the :data:`WARM_CYCLES`-th cycle of each motion; None without
+    one) and ``missed_states`` (sum over cycles of ``Duration`` in ms less 1) of a cycle log."""
     period_ms = np.asarray(log.period) * 1e3
     rate = np.asarray(log.success_rate)
     warm = np.asarray(log.motion_cycle) >= WARM_CYCLES
+    return {"cycles": int(len(period_ms)),
+            "success_rate_min": float(rate[warm].min()) if warm.any() else None,
+            "missed_states": int(round(float(np.maximum(period_ms - 1.0, 0.0).sum()))) if len(period_ms) else 0}
+
+
+def franka_metrics(log: TickLog, unit_us: float | None = None) -> dict[str, Any]:
+    """The Franka figures of a cycle log (see the module docstring); ``None`` where there were no cycles."""
+    compute = np.asarray(log.compute) * 1e6
     out: dict[str, Any] = {
-        "cycles": int(len(compute)),
-        "success_rate_min": float(rate[warm].min()) if warm.any() else None,
-        "missed_states": int(round(float(np.maximum(period_ms - 1.0, 0.0).sum()))) if len(period_ms) else 0,
+        **cycle_figures(log),
         "tick_p50_us": float(np.median(compute)) if len(compute) else None,
         "tick_p99_us": float(np.percentile(compute, 99)) if len(compute) else None,
         "tick_max_us": float(compute.max()) if len(compute) else None,
