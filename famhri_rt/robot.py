@@ -12,6 +12,8 @@ distance between the fingers, 0-0.08 m), gripper force N, time s.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 
@@ -150,11 +152,20 @@ class RobotPaced(Protocol):
     The executor's clock then never waits (a second wall-clock grid would delay the command against the
     robot's cycle); ``period_s`` is the time the robot says passed between the last two states it read
     (libfranka's ``Duration``): above ``dt``, states were sent that the loop never read.
+
+    ``step(between)`` runs ``between()`` after the command is sent and before the next state is awaited:
+    the loop's work that need not delay the command (the scene poll) goes there, into the time the loop
+    would otherwise wait, so the strict part of a tick (state in, command out) stays short. Whatever
+    ``between`` raises is raised once the cycle is complete.
     """
 
     @property
     def period_s(self) -> float:
         """Robot time between the last two states read (s)."""
+        ...
+
+    def step(self, between: Callable[[], None] | None = None) -> None:
+        """Send the command, run ``between``, wait for the robot's next state."""
         ...
 
 

@@ -15,27 +15,21 @@ proxy distance below ``d_min`` (m). Each violation is a :class:`Fault` carrying
 the joint index, the value and the limit; the first violated check per call is
 returned (the loop stops on any of them).
 
-Per tick the joint monitor first tests all four bounds at once: ``|x| <= b``
-on one ``(4, 7)`` array of ``q - q_c``, ``dq``, ``ddq``, ``dddq`` (``q_c`` the
-centre of the position range, its half-width tightened by ``1e-9`` rad so that
-this test never passes a command the joint-by-joint checks would flag; a NaN
-fails it). Only when it fails do the joint-by-joint checks run to name the
-first violation, exactly as before. The rows ``dq`` and ``ddq`` of a passing
-call are the history of the next one: two row buffers take turns, so nothing
-is copied.
-
-An arm with a position-dependent speed bound (the FR3's
-:class:`~famhri_rt.safety.limits.VelocityEnvelope`) also has
-``dq_lower(q) <= dq <= dq_upper(q)`` checked (FLT502, ``"envelope": 1``),
-only where it is tighter than ``dq_max``: within ``(dq_max + offset)^2 /
-(2 decel)`` of a position limit.
+Per tick the joint monitor first decides whether the command passes every bound, in one compiled call
+(:mod:`~famhri_rt.safety.monitor_kernel`): all four rows ``|x| <= b`` of ``q - q_c``, ``dq``, ``ddq``,
+``dddq`` (``q_c`` the centre of the position range, its half-width tightened by ``1e-9`` rad so that this
+test never passes a command the joint-by-joint checks would flag; a NaN fails it) and, for an arm with a
+position-dependent speed bound (the FR3's :class:`~famhri_rt.safety.limits.VelocityEnvelope`),
+``dq_lower(q) <= dq <= dq_upper(q)`` too (FLT502, ``"envelope": 1``). Only when it fails do the
+joint-by-joint checks run to name the first violation. The history (the previous ``dq`` and ``ddq``) lives
+in the kernel's input buffer, so a passing call copies two rows and allocates nothing.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -43,6 +37,7 @@ from famhri_rt.safety.faults import (FLT501_JOINT_POSITION, FLT502_JOINT_VELOCIT
                                      FLT504_JOINT_JERK, FLT505_CARTESIAN_SPEED, FLT506_WORKSPACE,
                                      FLT507_MIN_DISTANCE, FLT512_NON_FINITE, Fault)
 from famhri_rt.safety.limits import PANDA, JointLimits, VelocityEnvelope
+from famhri_rt.safety.monitor_kernel import MonitorKernel
 
 
 def _first_over(value: np.ndarray, limit: np.ndarray) -> int:
@@ -58,53 +53,65 @@ class JointMonitor:
     limits: JointLimits = PANDA
     tol: float = 1e-6
     envelope: VelocityEnvelope | None = None
-    _dq_prev: np.ndarray | None = field(default=None, repr=False)
-    _ddq_prev: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         lim, s = self.limits, 1.0 + self.tol
         lo, hi = lim.q_min - self.tol, lim.q_max + self.tol
-        self._centre = 0.5 * (lo + hi)
-        self._bound = np.stack([0.5 * (hi - lo) - 1e-9, lim.dq_max * s, lim.ddq_max * s, lim.dddq_max * s])
-        self._x, self._x_next = np.zeros_like(self._bound), np.zeros_like(self._bound)  # take turns
-        self._abs = np.zeros_like(self._bound)
-        self._within = np.zeros(self._bound.shape, dtype=bool)
-        self._size = self._bound.size
-        if self.envelope is not None:  # inside [free_lo, free_hi] the envelope is dq_max itself
-            gap = self.envelope.free_gap(lim.dq_max)
-            self._free_lo, self._free_hi = lim.q_min + gap, lim.q_max - gap
+        bound = np.stack([0.5 * (hi - lo) - 1e-9, lim.dq_max * s, lim.ddq_max * s, lim.dddq_max * s])
+        env = self.envelope
+        rows = None if env is None else (lim.q_min, lim.q_max, lim.dq_max, 2.0 * env.decel, env.offset, s)
+        self._kernel = k = MonitorKernel(self.dt, 0.5 * (lo + hi), bound, rows)
+        n = k.n
+        self._q, self._dq, self._dq_p, self._ddq_p = k.x[:n], k.x[n:2 * n], k.x[2 * n:3 * n], k.x[3 * n:4 * n]
+        self._known = 4 * n  # index of the flag "ddq_p is known"
+        self._has_dq = False
+
+    @property
+    def _dq_prev(self) -> np.ndarray | None:
+        return self._dq_p if self._has_dq else None
+
+    @property
+    def _ddq_prev(self) -> np.ndarray | None:
+        return self._ddq_p if self._has_dq and self._kernel.x[self._known] == 1.0 else None
+
+    def _remember(self, dq: np.ndarray, ddq: np.ndarray | None) -> None:
+        self._dq_p[:] = dq
+        self._has_dq = True
+        if ddq is not None:
+            self._ddq_p[:] = ddq
+        self._kernel.x[self._known] = 0.0 if ddq is None else 1.0
+
+    def history(self) -> tuple[np.ndarray, np.ndarray, float, bool]:
+        """A copy of what the next check depends on (the previous ``dq``, ``ddq``), for :meth:`restore`."""
+        return self._dq_p.copy(), self._ddq_p.copy(), float(self._kernel.x[self._known]), self._has_dq
+
+    def restore(self, history: tuple[np.ndarray, np.ndarray, float, bool]) -> None:
+        """Continue from a :meth:`history` taken earlier, as if the checks since had not happened."""
+        dq, ddq, known, has_dq = history
+        self._dq_p[:], self._ddq_p[:] = dq, ddq
+        self._kernel.x[self._known], self._has_dq = known, has_dq
 
     def seed(self, dq: np.ndarray, ddq: np.ndarray | None = None) -> None:
         """Start from a known commanded velocity (and acceleration), e.g. at rest."""
-        self._dq_prev = np.array(dq, dtype=float)
-        self._ddq_prev = None if ddq is None else np.array(ddq, dtype=float)
+        self._remember(np.asarray(dq, dtype=float), None if ddq is None else np.asarray(ddq, dtype=float))
 
     def check(self, tick: int, q: np.ndarray, dq: np.ndarray) -> Fault | None:
         """The first violation of this command, or ``None``; updates the history."""
-        prev = self._dq_prev
-        if prev is not None:
-            x, dt = self._x, self.dt
-            np.subtract(q, self._centre, out=x[0])
-            x[1] = dq
-            np.subtract(dq, prev, out=x[2])
-            x[2] /= dt
-            if self._ddq_prev is None:
-                x[3] = 0.0
-            else:
-                np.subtract(x[2], self._ddq_prev, out=x[3])
-                x[3] /= dt
-            np.less_equal(np.abs(x, out=self._abs), self._bound, out=self._within)
-            if np.count_nonzero(self._within) == self._size and self._inside_envelope(q, dq):
-                # this call's rows are the next call's history; the other buffer is written next
-                self._dq_prev, self._ddq_prev = x[1], x[2]
-                self._x, self._x_next = self._x_next, x
+        if self._has_dq:
+            k = self._kernel
+            self._q[:] = q
+            self._dq[:] = dq
+            if k():  # this command is the next one's history
+                self._dq_p[:] = self._dq
+                self._ddq_p[:] = k.out[:k.n]
+                k.x[self._known] = 1.0
                 return None
         return self._check_each(tick, q, dq)
 
     def _inside_envelope(self, q: np.ndarray, dq: np.ndarray) -> bool:
         """Whether ``dq`` respects the position-dependent bound at ``q`` (True without an envelope)."""
         env = self.envelope
-        if env is None or (np.all(q >= self._free_lo) and np.all(q <= self._free_hi)):
+        if env is None:
             return True
         s = 1.0 + self.tol
         return bool(np.all(dq <= env.upper(self.limits, q) * s) and np.all(dq >= env.lower(self.limits, q) * s))
@@ -129,9 +136,10 @@ class JointMonitor:
             bound = up[j] if dq[j] > up[j] else lo[j]
             return Fault(FLT502_JOINT_VELOCITY, tick, {"joint": j + 1.0, "value": float(dq[j]),
                                                        "limit": float(bound), "envelope": 1.0})
-        ddq = None if self._dq_prev is None else (dq - self._dq_prev) / self.dt
-        dddq = None if ddq is None or self._ddq_prev is None else (ddq - self._ddq_prev) / self.dt
-        self._dq_prev, self._ddq_prev = np.array(dq, dtype=float), ddq
+        prev, prev_a = self._dq_prev, self._ddq_prev
+        ddq = None if prev is None else (dq - prev) / self.dt
+        dddq = None if ddq is None or prev_a is None else (ddq - prev_a) / self.dt
+        self._remember(dq, ddq)
         if ddq is not None and (j := _first_over(ddq, lim.ddq_max * s)) >= 0:
             return Fault(FLT503_JOINT_ACCELERATION, tick, {"joint": j + 1.0, "value": float(ddq[j]),
                                                            "limit": float(lim.ddq_max[j])})

@@ -6,7 +6,8 @@ low-passed with time constant ``tau`` (s) at the period ``dt`` (s),
 
     f_k = f_{k-1} + (dt / tau) (e_k - f_{k-1})
 
-and FLT522 is raised when ``max_j |f_k,j| > bound`` (rad). The filter is the
+and FLT522 is raised when ``max_j |f_k,j| > bound`` (rad). The update runs as one compiled call
+(:mod:`~famhri_rt.safety.tracking_kernel`). The filter is the
 persistence: a single noisy reading moves ``f`` by only ``dt / tau`` of
 itself (sensor noise of standard deviation ``s`` leaves ``f`` with about
 ``s sqrt(dt / (2 tau))``, a quarter of ``s`` at ``tau`` = 10 ms), while an
@@ -21,11 +22,12 @@ filtered and the raw error of that joint, and the bound.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from famhri_rt.safety.faults import FLT522_TRACKING_ERROR, Fault
+from famhri_rt.safety.tracking_kernel import TrackingKernel
 
 #: Default bound (rad) on the low-passed ``max_j |q_m - q_c|``, and the filter's time constant (s).
 TRACKING_BOUND: float = 0.0085
@@ -40,26 +42,25 @@ class TrackingMonitor:
     tau: float = TRACKING_TAU
     dt: float = 0.001
     worst: float = 0.0
-    _f: np.ndarray = field(default_factory=lambda: np.zeros(7), repr=False)
-    _e: np.ndarray = field(default_factory=lambda: np.zeros(7), repr=False)
+    joints: int = 7
 
     def __post_init__(self) -> None:
         self._alpha = min(1.0, self.dt / self.tau) if self.tau > 0 else 1.0
+        self._kernel = TrackingKernel(self.joints, self._alpha)
 
     @property
     def filtered(self) -> np.ndarray:
         """The low-passed signed error per joint (rad)."""
-        return self._f
+        return self._kernel.f
 
     def check(self, tick: int, q_commanded: np.ndarray, q_measured: np.ndarray) -> Fault | None:
         """The fault of this tick, or ``None``; updates the filter and the worst filtered error."""
-        e, f = self._e, self._f
-        np.subtract(q_measured, q_commanded, out=e)
-        e -= f
-        e *= self._alpha
-        f += e
-        err = float(np.abs(f).max())
-        if not math.isfinite(err):
+        k = self._kernel
+        k.q_c[:] = q_commanded
+        k.q_m[:] = q_measured
+        err, total = k()
+        f = k.f
+        if not math.isfinite(total):
             return Fault(FLT522_TRACKING_ERROR, tick, {"finite": 0.0, "bound_rad": self.bound},
                          "the measured joint state is not finite")
         if err > self.worst:

@@ -395,6 +395,15 @@ class DistanceField:
         out.flush()
         return out
 
+    def prepare(self, obstacles: list[Obstacle], exclude: frozenset[str] = frozenset()) -> None:
+        """Build the pairs of a new obstacle list now (between ticks: the scene poll) instead of in the next
+        :meth:`measure`, from the capsule poses of the last one, whose motion that measure then subtracts as
+        usual; nothing before the first measure or when the pairs are already these."""
+        pairs = self._pairs
+        if self._fresh or pairs is None or (pairs.source is obstacles and pairs.exclude == exclude):
+            return
+        self._build_pairs(obstacles, exclude)
+
     def damper_rows(self, w: WitnessArrays, max_rows: int, out: DamperRows) -> DamperRows:
         """The damper rows of the ``max_rows`` closest witnesses into ``out`` (closest first).
 

@@ -76,6 +76,15 @@ class TickOutput:
     fault: Fault | None
 
 
+@dataclass(frozen=True)
+class _Prepared:
+    """A tick computed ahead (:meth:`Controller.prepare`): its index, output, and what it changed."""
+
+    k: int
+    output: TickOutput
+    snapshot: tuple
+
+
 class Controller:
     """Holds the persistent solvers of the loop; :meth:`tick` once per period."""
 
@@ -96,45 +105,108 @@ class Controller:
         distance field (whose construction costs several ticks) are kept, as is the obstacle list of
         unchanged objects."""
         cfg, kin = self.cfg, self.kin
+        self._prepared: _Prepared | None = None
         self.filter = JointFilter(q0, cfg.dt, cfg.joint_limits)
         self.monitor = cfg.monitor()
         self.monitor.seed(np.zeros(7))
         pose = kin.tcp_pose(q0)
         self.reference = CartesianReference(CartesianState.at_rest(pose.translation, pose.rotation), cfg.dt, cfg.motion)
-        self.q_nom = np.array(q0, dtype=float)
-        self.exclude: frozenset[str] = frozenset()
-        self.gripper_width = 0.08
+        self._q_nom = np.array(q0, dtype=float)
+        self._exclude: frozenset[str] = frozenset()
+        self.gripper_width = 0.08  # m; set between ticks, so a prepared tick's fingers are one tick older
         self.inject = LoopInjection()
         self.set_scene(scene)
 
     def set_scene(self, scene: Scene) -> None:
-        """Use the newest perceived scene for obstacles and the workspace."""
+        """Use the newest perceived scene for obstacles and the workspace (a prepared tick is taken back)."""
+        self.discard()
         self.scene = scene
         self.obstacles = scene_obstacles(scene, previous=self.obstacles)  # unchanged obstacles kept
+        self.field.prepare(self.obstacles, self.exclude)  # a changed list's pairs now, not in the next tick
         m = self.cfg.workspace_margin
         self._ws_lo = tuple(float(v) - m for v in scene.workspace.min)
         self._ws_hi = tuple(float(v) + m for v in scene.workspace.max)
 
     def set_target(self, p: np.ndarray, R: np.ndarray, limits: MotionLimits | None = None) -> None:
         """Start a straight segment to ``(p, R)`` from the current reference state."""
+        self.discard()
         self.reference.set_target(np.asarray(p, float), np.asarray(R, float), limits)
 
     @property
     def state(self) -> JointCommandState:
-        """The last commanded joint state."""
+        """The last commanded joint state (the last tick taken; a prepared one is taken back first)."""
+        self.discard()
         return self.filter.state
 
+    @property
+    def q_nom(self) -> np.ndarray:
+        """The null-space posture (rad): the segment's IK goal."""
+        return self._q_nom
+
+    @q_nom.setter
+    def q_nom(self, q: np.ndarray) -> None:
+        self.discard()
+        self._q_nom = q
+
+    @property
+    def exclude(self) -> frozenset[str]:
+        """Obstacle ids the distances skip (the held object, the target on its final approach)."""
+        return self._exclude
+
+    @exclude.setter
+    def exclude(self, ids: frozenset[str]) -> None:
+        self.discard()
+        self._exclude = ids
+
+    @property
+    def prepared(self) -> bool:
+        """Whether a tick is prepared (:meth:`prepare`) and not yet taken or discarded."""
+        return self._prepared is not None
+
+    def prepare(self, k: int) -> None:
+        """Compute tick ``k`` now, ahead of time: on a robot that paces the loop, in the time between sending
+        tick ``k - 1``'s command and receiving the robot's next state. The command depends only on the
+        commanded state and the reference, never on the measured state, so it is the command :meth:`tick`
+        would compute; :meth:`tick` then returns it at once. Until then everything it changed that the next
+        tick depends on (the jerk filter's state, the joint monitor's history) is kept, so :meth:`discard`
+        can take it back; the reference has then advanced by one period if it was moving
+        (:meth:`catch_up` accounts for that)."""
+        self.discard()
+        f = self.filter
+        snapshot = (f.state, f.active, f.result, self.monitor.history(), not self.reference.finished)
+        self._prepared = _Prepared(k, self._compute(k), snapshot)
+
+    def discard(self) -> bool:
+        """Take back a prepared tick (no-op without one); True when its reference step is not taken back."""
+        p, self._prepared = self._prepared, None
+        if p is None:
+            return False
+        state, active, result, history, moved = p.snapshot
+        f = self.filter
+        f.state, f.active, f.result = state, active, result
+        self.monitor.restore(history)
+        return moved
+
     def tick(self, k: int) -> TickOutput:
+        """The command of tick ``k``: the prepared one (:meth:`prepare`) when it is for ``k``, else computed."""
+        p = self._prepared
+        if p is not None and p.k == k:
+            self._prepared = None
+            return p.output
+        self.discard()
+        return self._compute(k)
+
+    def _compute(self, k: int) -> TickOutput:
         """Compute the command of tick ``k``."""
         cfg, s, kin = self.cfg, self.filter.state, self.kin
         ref = self.reference.step()
         if self.reference.failed:
             return TickOutput(s, ref, kin.tcp_pose(s.q).translation, np.inf, Fault(FLT513_TRAJECTORY_GENERATION, k, {"stage": 0.0}))
         kin.update(s.q)
-        witnesses = self.field.measure(self.obstacles, self.gripper_width, self.exclude)
+        witnesses = self.field.measure(self.obstacles, self.gripper_width, self._exclude)
         rows = self.field.damper_rows(witnesses, cfg.diffik.max_collision_rows, self._rows)
         d_min = witnesses.minimum()
-        res = self.ik.step(s.q, s.dq, ref, self.q_nom, rows)
+        res = self.ik.step(s.q, s.dq, ref, self._q_nom, rows)
         inj = self.inject
         if not res.ok or k in inj.qp_fail_ticks:
             values = {"infeasible": float(res.status is DiffIKStatus.INFEASIBLE), "position_error": res.position_error}
@@ -167,9 +239,11 @@ class Controller:
         repeat a waypoint the robot has passed (a velocity step of ``dq`` within one period: the
         ``joint_motion_generator_velocity_discontinuity`` reflex). So the jerk filter and the joint
         monitor restart from the robot's commanded state, and the Cartesian reference advances by
-        ``cycles`` periods, so that time on both sides agrees again.
+        ``cycles`` periods, so that time on both sides agrees again (one fewer when a discarded prepared tick
+        already advanced it).
         """
-        for _ in range(cycles):
+        ahead = self.discard()
+        for _ in range(cycles - 1 if ahead and cycles else cycles):
             self.reference.step()
         self.filter.reset(robot_command.q, robot_command.dq, robot_command.ddq)
         self.monitor.seed(robot_command.dq, robot_command.ddq)

@@ -167,10 +167,14 @@ class Executor:
 
     def warm_up(self) -> None:
         """Build the controller (its QP and distance field: several ticks of work) and compute one command (the
-        solvers' first call allocates), now, not at the first run's first tick; nothing is sent to the robot."""
+        solvers' first call allocates), now, not at the first run's first tick; nothing is sent to the robot.
+        The measured-state monitors' compiled kernels are loaded too (once per process: tens of ms, which a
+        run's start, with the robot's motion already open, cannot afford)."""
         if self._ctrl is None:
             self._ctrl = Controller(self.kin, self.robot.read_state().q, self.perception.latest(), self.cfg)
             self._ctrl.tick(0)
+        cfg = self.cfg
+        TrackingMonitor(cfg.tracking_bound, cfg.tracking_tau, cfg.dt)
 
     # -- the loop --------------------------------------------------------------------------
 
@@ -185,6 +189,7 @@ class Executor:
         self.aborted: RobotAborted | None = None
         lifecycle = isinstance(self.robot, MotionLifecycle)
         try:
+            plan = self._setup(plan)  # before the motion opens: from then on the robot wants a command every cycle
             if lifecycle:
                 try:
                     self.robot.begin_motion()  # type: ignore[attr-defined]
@@ -203,7 +208,9 @@ class Executor:
         finally:
             self._stop.disarm()
 
-    def _run(self, plan: Plan) -> ExecutionResult:
+    def _setup(self, plan: Plan) -> Plan:
+        """A run's controller, monitors and records, from the robot's state now; returns ``plan`` with its
+        pixels bound to the scene of the start."""
         cfg = self.cfg
         scene = self.perception.latest()
         plan = bind_pixels(plan, scene)  # pixels name what the camera saw at the start, not a later view
@@ -236,8 +243,20 @@ class Executor:
         self._scene = scene
         self.retargeted = []
         self._picked_at: tuple[int, dict[str, tuple[float, float, float]]] | None = None
+        return plan
+
+    def _run(self, plan: Plan) -> ExecutionResult:
+        cfg = self.cfg
+        st = self.measured = self.robot.read_state()  # the motion's first state, where the robot opened one
+        self._t_start = st.t
+        q0 = st.q if st.q_commanded is None else st.q_commanded
+        moved = float(np.max(np.abs(q0 - self.ctrl.state.q)))
+        if moved > RESTART_RAD:  # the robot's command moved since the setup: begin again from it
+            self.ctrl.restart(q0, self._scene)
+        elif moved > 0.0:  # rounding (franka-sim's q_d between and in motions: 4e-7 rad): the filter continues q_d
+            self.ctrl.catch_up(0, JointCommandState(q0, np.zeros_like(q0), np.zeros_like(q0)))
         result = ExecutionResult(False, 0, recorder=self.rec)
-        sym = initial_state(scene)
+        sym = initial_state(self._scene)
         if self.pace is None:
             self.clock.start()
         try:
@@ -328,24 +347,37 @@ class Executor:
             raise value
         return value
 
-    def _poll_scene(self, depends: bool) -> Scene:
-        """Poll perception; a new scene object replaces the old one (FLT525 if it is too old while needed)."""
+    def _poll_scene(self, depends: bool, tick: int | None = None) -> Scene:
+        """Poll perception; a new scene object replaces the old one (FLT525 if it is too old while needed).
+        ``tick`` is the loop's tick for the freshness rule (default the current one)."""
+        k = self.k if tick is None else tick
         scene = self.perception.latest()
         if scene is not self._scene:
             self._scene = scene
-            self.freshness.delivered(self.k)
+            self.freshness.delivered(k)
             self.ctrl.set_scene(scene)
-        fault = self.freshness.check(self.k, depends)
+        fault = self.freshness.check(k, depends)
         if fault is not None:
             raise _Stopped(fault)
         return scene
+
+    def _scene_work(self, k: int) -> None:
+        """Tick ``k``'s scene poll (every ``scene_period`` ticks) and the perceived lost-object rule; on a robot
+        that paces the loop it runs in the robot's slack time (:meth:`_step_robot`)."""
+        seg = self.segment
+        scene = self._poll_scene(depends=seg is not None and seg.kind == "move", tick=k + 1)
+        if self.lost is not None:
+            self._check_perceived(k, scene)
 
     def _tick(self) -> None:
         """One period: controller, command, physics/pacing, measured state, hooks, checks.
 
         The tick's compute time (deadline rule, recorder) is the controller's
         and the measured-state monitors', never the physics step or the pacing;
-        with ``cfg.cpu_time`` it is the loop thread's CPU time.
+        with ``cfg.cpu_time`` it is the loop thread's CPU time. On a robot that
+        paces the loop the controller's command was prepared in the previous
+        cycle's slack time (:meth:`_step_robot`), so the compute time is the
+        strict part: the measured state's checks and the write.
         """
         k, cfg, inj = self.k, self.cfg, self.inject
         now = time.thread_time if cfg.cpu_time else time.perf_counter
@@ -377,7 +409,8 @@ class Executor:
                 stall_after_write(stall)
             else:
                 time.sleep(stall)
-        self._step_robot(k)
+        poll = k % cfg.scene_period == 0
+        deferred = self._step_robot(k, poll)
         if self.robot_paced:  # states the robot sent that the loop never read
             late = max(0.0, self.robot.period_s - cfg.dt)  # type: ignore[attr-defined]
         self.last_lateness = late
@@ -412,18 +445,42 @@ class Executor:
             fault = self._contact_fault(k)
         if fault is not None:
             raise _Stopped(fault)
-        if k % cfg.scene_period == 0:
-            scene = self._poll_scene(depends=seg is not None and seg.kind == "move")
-            if self.lost is not None:
-                self._check_perceived(k, scene)
+        if deferred is not None:
+            raise deferred
+        if poll and not self.robot_paced:
+            self._scene_work(k)
 
-    def _step_robot(self, k: int) -> None:
-        """:meth:`RobotBackend.step`; a robot that aborts the motion (a reflex) ends the run with FLT526."""
+    def _step_robot(self, k: int, poll: bool = False) -> _Stopped | None:
+        """:meth:`RobotBackend.step`; a robot that aborts the motion (a reflex) ends the run with FLT526.
+
+        On a robot that paces the loop, the work that need not delay the command runs between sending it
+        and awaiting the next state (:class:`~famhri_rt.robot.RobotPaced`), in the time the loop would
+        otherwise wait: tick ``k``'s scene work (``poll``), then the next tick's command
+        (:meth:`Controller.prepare`; not when this tick ends a move). The strict part of a tick is left with
+        the measured state's checks and the write. A stop the scene work asks for is returned, to be raised
+        where the poll's stop always was: after the tick's own checks."""
+        deferred: list[_Stopped] = []
+
+        def slack() -> None:
+            if poll:
+                try:
+                    self._scene_work(k)
+                except _Stopped as stop:
+                    deferred.append(stop)
+                    return
+            seg = self.segment
+            if seg is None or not (seg.kind == "move" and self._arrived(seg)):
+                self.ctrl.prepare(k + 1)
+
         try:
-            self.robot.step()
+            if self.robot_paced:
+                self.robot.step(between=slack)  # type: ignore[call-arg]
+            else:
+                self.robot.step()
         except RobotAborted as exc:
             self.aborted = exc
             raise _Stopped(_aborted_fault(exc, k)) from exc
+        return deferred[0] if deferred else None
 
     def _check_perceived(self, k: int, scene: Scene) -> None:
         lost = self.lost
@@ -515,7 +572,7 @@ class Executor:
             raise _Stopped(Fault(FLT520_PATH_BLOCKED, self.k, {"distance_m": out.min_distance, "lag_m": lag}))
 
     def _arrived(self, seg: Segment) -> bool:
-        if not self.ctrl.reference.finished:
+        if self.ctrl.prepared or not self.ctrl.reference.finished:  # a tick is prepared only before arrival
             return False
         pose = self.kin.tcp_pose(self.ctrl.state.q)
         e_p = float(np.linalg.norm(pose.translation - seg.position))
@@ -633,6 +690,11 @@ class Executor:
             else:
                 still, rest_tick = 0, None
         return StopReport(fault, start, rest_tick)
+
+
+#: rad: a difference between the set-up command and the motion's first ``q_d`` above which the run's controller
+#: is built again (below it only the jerk filter continues from ``q_d``: the reference absorbs the rest).
+RESTART_RAD = 1e-4
 
 
 def _aborted_fault(exc: RobotAborted, tick: int) -> Fault:

@@ -25,9 +25,11 @@ import os
 import shlex
 import subprocess
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 import casadi as ca
+import numpy as np
 
 
 def cache_dir() -> Path:
@@ -59,3 +61,17 @@ def compiled(fn: ca.Function) -> ca.Function:
         return ca.external(fn.name(), str(lib))
     except (OSError, subprocess.SubprocessError, RuntimeError):
         return fn
+
+
+def bind(fn: ca.Function, x: np.ndarray, out: np.ndarray) -> Callable[[], None]:
+    """``fn``'s evaluation reading its one input from ``x`` and writing its one output into ``out``, in
+    place (float64 arrays of the function's sizes): the returned call allocates nothing."""
+    buf, evaluate = fn.buffer()
+    buf.set_arg(0, memoryview(x))
+    buf.set_res(0, memoryview(out))
+
+    def call() -> None:
+        evaluate()
+
+    call.buffer = buf  # type: ignore[attr-defined]  # the buffer must live as long as the call
+    return call

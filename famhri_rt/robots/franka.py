@@ -11,7 +11,8 @@ robot enforces with a reflex that aborts the motion:
 
 So this backend paces the loop (:class:`~famhri_rt.robot.RobotPaced`): :meth:`step` is ``writeOnce`` of the
 command the executor wrote, then ``readOnce``, which blocks until the robot's next state; nothing else
-waits. ``readOnce``'s ``Duration`` is :attr:`period_s`: above 1 ms the robot sent states the loop never read.
+waits. Work that need not delay the command (the executor's scene poll) runs between the two, in the time
+the loop would otherwise wait. ``readOnce``'s ``Duration`` is :attr:`period_s`: above 1 ms the robot sent states the loop never read.
 A motion is opened and closed around every run (:class:`~famhri_rt.robot.MotionLifecycle`):
 ``start_joint_position_control(JointImpedance)`` opens it, the last command again with ``motion_finished``
 closes it. Between runs :meth:`step` only reads the state (``read_once``), commanding nothing: the robot holds
@@ -24,7 +25,9 @@ run with FLT526 and commands nothing more; :meth:`recover` (``automatic_error_re
 next motion. Nothing here retries a motion.
 
 Construct it in the thread that runs the loop: libfranka raises the calling thread to the top SCHED_FIFO
-priority (even with ``RealtimeConfig.kIgnore``); :attr:`scheduling` records what was granted.
+priority (even with ``RealtimeConfig.kIgnore``); :attr:`scheduling` records what was granted, with the CPU
+latency request that keeps the CPUs out of sleep states while the connection is open
+(:mod:`~famhri_rt.robots.cpu_latency`).
 
 Timing (all measured here, none assumed): :attr:`ticks` holds, per active cycle, our compute time from
 ``readOnce`` returning to ``writeOnce`` being called (s), ``Duration`` (s), and libfranka's
@@ -33,14 +36,17 @@ Timing (all measured here, none assumed): :attr:`ticks` holds, per active cycle,
 
 from __future__ import annotations
 
+import functools
 import os
 import time
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from famhri_rt.robot import GRIPPER_MAX_WIDTH, GripperCommand, JointCommand, RobotAborted, RobotState
+from famhri_rt.robots.cpu_latency import CpuLatencyRequest
 
 #: Exception classes of pylibfranka that end a motion (looked up by name: the module is optional).
 ABORTS = ("ControlException", "CommandException", "NetworkException", "RealtimeException",
@@ -105,6 +111,8 @@ class FrankaArm:
         except self._aborts as exc:
             raise FrankaUnavailable(f"cannot connect to the robot at {host} ({type(exc).__name__}: {exc})") from exc
         self.scheduling = _granted_scheduling()
+        self._latency = CpuLatencyRequest()  # no CPU sleep states while the robot is driven (cpu_latency.py)
+        self.scheduling["cpu_dma_latency"] = self._latency.describe()
         self._ctrl: Any = None
         self._cmd: list[float] | None = None
         self._t_read = 0.0
@@ -132,19 +140,31 @@ class FrankaArm:
             raise FrankaUnavailable("no gripper connected")
         self.gripper.command(cmd)
 
-    def step(self) -> None:
-        """One robot cycle: ``writeOnce`` then ``readOnce`` during a motion, ``read_once`` between motions."""
+    def step(self, between: Callable[[], None] | None = None) -> None:
+        """One robot cycle: ``writeOnce`` then ``readOnce`` during a motion, ``read_once`` between motions.
+
+        ``between`` runs after ``writeOnce`` and before ``readOnce``, in the robot's slack time
+        (:class:`~famhri_rt.robot.RobotPaced`); whatever it raises is raised after ``readOnce``, so a cycle
+        is never left half done."""
         if self._ctrl is None:
             self._state = self._convert(self._read_idle())
+            if between is not None:
+                between()
             return
         plf, ctrl = self._plf, self._ctrl
         t_write = time.perf_counter()
         compute = t_write - self._t_read
+        pending: BaseException | None = None
         try:
             ctrl.writeOnce(plf.JointPositions(self._cmd))
             if self._stall:
                 time.sleep(self._stall)
                 self._stall = 0.0
+            if between is not None:
+                try:
+                    between()
+                except Exception as exc:  # noqa: BLE001 - raised again once the cycle is complete
+                    pending = exc
             state, duration = ctrl.readOnce()
         except self._aborts as exc:
             self._ctrl = ctrl = None  # released (see begin_motion), so the next motion can take the lock
@@ -161,6 +181,8 @@ class FrankaArm:
         self._state = st = self._convert(state)
         log.q.append(st.q)
         log.q_d.append(st.q_commanded)
+        if pending is not None:
+            raise pending
 
     def stall_after_write(self, seconds: float) -> None:
         """Fault injection: sleep ``seconds`` between the next ``writeOnce`` and its ``readOnce``."""
@@ -222,6 +244,7 @@ class FrankaArm:
         if self.gripper is not None:
             self.gripper.close()
         self.robot = None
+        self._latency.release()
 
     # -- helpers -----------------------------------------------------------------------------
 
@@ -238,8 +261,32 @@ class FrankaArm:
         if state is None:
             return self._state
         width = self.gripper.width if self.gripper is not None else GRIPPER_MAX_WIDTH
-        return RobotState(t=state.time.to_sec(), q=np.asarray(state.q, dtype=float), dq=np.asarray(state.dq, dtype=float),
-                          gripper_width=width, tau=np.asarray(state.tau_J, dtype=float),
-                          q_commanded=np.asarray(state.q_d, dtype=float),
-                          dq_commanded=np.asarray(state.dq_d, dtype=float),
-                          ddq_commanded=np.asarray(state.ddq_d, dtype=float))
+        return FrankaState(state, width)
+
+
+class FrankaState(RobotState):
+    """A :class:`RobotState` over one pylibfranka state: ``t``, ``q``, ``dq`` and ``q_commanded`` (libfranka's
+    ``q_d``) are read at once, as every tick needs them; ``tau`` (``tau_J``), ``dq_commanded`` (``dq_d``) and
+    ``ddq_commanded`` (``ddq_d``), which only a missed cycle or a stop reads, when first asked for (each
+    field of the bindings' state is a new list, and the tick has about 300 us)."""
+
+    def __init__(self, state: Any, gripper_width: float) -> None:
+        put = object.__setattr__
+        put(self, "t", state.time.to_sec())
+        put(self, "q", np.array(state.q))
+        put(self, "dq", np.array(state.dq))
+        put(self, "gripper_width", gripper_width)
+        put(self, "q_commanded", np.array(state.q_d))
+        put(self, "_raw", state)
+
+    @functools.cached_property
+    def tau(self) -> np.ndarray:  # type: ignore[override]
+        return np.array(self._raw.tau_J)
+
+    @functools.cached_property
+    def dq_commanded(self) -> np.ndarray:  # type: ignore[override]
+        return np.array(self._raw.dq_d)
+
+    @functools.cached_property
+    def ddq_commanded(self) -> np.ndarray:  # type: ignore[override]
+        return np.array(self._raw.ddq_d)

@@ -10,7 +10,7 @@ import fcl
 import numpy as np
 import pytest
 from famhri_rt.dsl.scene import Scene, SceneObject, Workspace
-from famhri_rt.safety.limits import PANDA
+from famhri_rt.safety.limits import FR3_ARM, PANDA, PANDA_ARM, ArmModel
 from famhri_rt.safety.monitors import JointMonitor
 
 from famhri_rt.collision import (
@@ -216,21 +216,33 @@ def test_bounds_into_equals_the_bounds(rng: np.random.Generator) -> None:
         np.testing.assert_array_equal(hi, h_ref)
 
 
-def test_monitor_fast_path_agrees_with_the_joint_checks(rng: np.random.Generator) -> None:
-    fast, slow = JointMonitor(), JointMonitor()
+@pytest.mark.parametrize("arm", [PANDA_ARM, FR3_ARM], ids=lambda a: a.name)
+def test_monitor_fast_path_agrees_with_the_joint_checks(rng: np.random.Generator, arm: ArmModel) -> None:
+    """The compiled pass test against the joint-by-joint checks, also within the FR3's envelope: near a
+    position limit, moving toward it at about the bound."""
+    lim = arm.joints
+    fast, slow = (JointMonitor(limits=lim, envelope=arm.envelope) for _ in range(2))
     fast.seed(np.zeros(7))
     slow.seed(np.zeros(7))
     dq = np.zeros(7)
+    centre = np.clip(READY_Q, lim.q_min + 0.1, lim.q_max - 0.1)
+    flagged = 0
     for k in range(3000):
-        q = READY_Q + rng.normal(0.0, 0.01, 7)
+        q = centre + rng.normal(0.0, 0.01, 7)
+        j = k % 7
         if k % 97 == 0:
-            q[k % 7] = PANDA.q_max[k % 7] + rng.normal(0.0, 1e-6)  # at the position bound
+            q[j] = lim.q_max[j] + rng.normal(0.0, 1e-6)  # at the position bound
+        if arm.envelope is not None and k % 5 == 0:  # inside the envelope's ramp, at about its bound
+            q[j] = lim.q_max[j] - rng.uniform(0.0, 0.05)
+            dq[j] = float(arm.envelope.upper(lim, q)[j]) * (1.0 + rng.normal(0.0, 1e-3))
         dq = dq + rng.normal(0.0, 0.004, 7) * (5.0 if k % 53 == 0 else 1.0)
         a, b = fast.check(k, q, dq), slow._check_each(k, q, dq)
         assert (a is None) == (b is None) and (a is None or (a.code, a.values) == (b.code, b.values)), k
         if a is not None:
+            flagged += 1
             fast.seed(dq)
             slow.seed(dq)
+    assert flagged > 10  # both outcomes were exercised
 
 
 def test_capsule_poses_and_fcl_frames_follow_the_placements(rng: np.random.Generator) -> None:

@@ -94,7 +94,7 @@ def test_a_move_past_the_fr3_joint6_range_is_refused_by_the_verifier_and_stopped
     finally:
         session.feed.reset(base)
     assert not result.completed and result.faults
-    assert FLT526_ROBOT_REFLEX not in {f.code for f in result.faults}
+    assert FLT526_ROBOT_REFLEX not in {f.code for f in result.faults}, [(f.code, f.tick, f.values, f.detail) for f in result.faults]
     if session.arm.ticks.q_d:
         assert min(float(q[5]) for q in session.arm.ticks.q_d) >= FR3_ARM.joints.q_min[5]
 
