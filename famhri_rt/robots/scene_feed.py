@@ -9,7 +9,9 @@ the held object must stay at its grasp offset from the TCP). So :class:`SceneFil
   ticks, 20 Hz), so that the feed is fresh while the loop runs and goes stale if the loop stops polling;
 - moves a held object with the measured TCP: at the first poll that sees the executor holding ``oid`` it
   records ``offset = p_object - p_tcp(q_measured)`` (m, base frame), and from then on publishes
-  ``p_tcp(q_measured) + offset``; a released object stays where it was let go.
+  ``p_tcp(q_measured) + offset``; a released object stays where it was let go. Its robot-camera box moves
+  with it (:func:`moved_image_box`): a box left where the object was would let a pixel there still name it
+  (a swap's second move would put the object on the first, where it now is).
 
 The lost-object rule therefore has no independent sensor on this path: its perceived half can only fire if
 the feed itself is wrong, and only the finger width (the gripper's own reading) can see a dropped object.
@@ -21,11 +23,31 @@ from typing import Any
 
 import numpy as np
 
-from famhri_rt.dsl.scene import GripperState, Scene
+from famhri_rt.dsl.scene import Camera, GripperState, Scene
 from famhri_rt.kinematics.panda import PandaKinematics
 
 #: Seconds of robot time between two published scenes.
 PERIOD = 0.05
+
+
+def moved_image_box(camera: Camera | None, box: tuple[float, float, float, float] | None,
+                    p_old: tuple[float, float, float], p_new: tuple[float, float, float]
+                    ) -> tuple[float, float, float, float] | None:
+    """The robot-camera box (px) of an object moved from ``p_old`` to ``p_new`` (m, base frame): the box moved
+    with the projection of its centre and scaled about it by the depth ratio ``z_old / z_new`` (pinhole
+    scale); None without a camera or a box, or when either centre is behind the camera."""
+    if camera is None or box is None:
+        return None
+    T = camera.matrix
+    R, t = T[:3, :3], T[:3, 3]
+    c_old, c_new = R.T @ (np.asarray(p_old, float) - t), R.T @ (np.asarray(p_new, float) - t)
+    if c_old[2] <= 1e-9 or c_new[2] <= 1e-9:
+        return None
+    u0, v0 = camera.fx * c_old[0] / c_old[2] + camera.cx, camera.fy * c_old[1] / c_old[2] + camera.cy
+    u1, v1 = camera.fx * c_new[0] / c_new[2] + camera.cx, camera.fy * c_new[1] / c_new[2] + camera.cy
+    k = float(c_old[2] / c_new[2])
+    x0, y0, x1, y1 = box
+    return (float(u1 + k * (x0 - u0)), float(v1 + k * (y0 - v0)), float(u1 + k * (x1 - u0)), float(v1 + k * (y1 - v0)))
 
 
 class SceneFileFeed:
@@ -64,8 +86,10 @@ class SceneFileFeed:
             oid, offset = self._held
             p = tcp + offset
             self._moved[oid] = (float(p[0]), float(p[1]), float(p[2]))
-        objects = [o.model_copy(update={"position": self._moved[o.id]}) if o.id in self._moved else o
-                   for o in self.base.objects]
+        camera = self.base.camera
+        objects = [o.model_copy(update={"position": self._moved[o.id],
+                                        "image_box": moved_image_box(camera, o.image_box, o.position, self._moved[o.id])})
+                   if o.id in self._moved else o for o in self.base.objects]
         gripper = GripperState(state="closed", holding=held) if held is not None else self.base.gripper
         self._scene = self.base.model_copy(update={"objects": objects, "gripper": gripper,
                                                    "tcp": tuple(float(v) for v in tcp)})
