@@ -28,7 +28,10 @@ Per run (command, seed): ``completed`` (every step of every part, no fault),
 ``reflexes`` (FLT526), libfranka's ``success_rate_min`` (from the 100th cycle
 of each motion), ``missed_states`` (sum of Duration in ms - 1),
 ``sim_lost_commands`` (franka-sim's own count), our tick from ``readOnce``
-returning to ``writeOnce`` being called (p50, p99, max, us and units),
+returning to ``writeOnce`` being called (p50 and p99 of all its ticks, from
+the parts' tick histograms, and max; the benchmark's p50 and p99 are those of
+all ticks of all runs, and ``tick_p99_worst_run_us`` the worst run's p99; us
+and units),
 ``tracking_max_mm`` (|FK(q) - FK(q_d)|), ``steal_s`` (CPU steal from
 ``/proc/stat`` during the run) and ``reflexes_in_steal`` (reflexes in a run
 with steal, reported apart; they still count). The unit is
@@ -55,6 +58,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.error
 import urllib.request
 from pathlib import Path
 from typing import Any
@@ -116,8 +120,13 @@ class Daemon:
         raise RuntimeError(f"the daemon did not start; see {log}")
 
     def run(self, steps: list[dict[str, Any]], estop_after_s: float | None = None) -> dict[str, Any]:
-        """POST /plans, follow GET /runs/ID to its end (an e-stop ``estop_after_s`` after it started running)."""
-        answer = _http("POST", "/plans", {"steps": steps}, timeout=60)
+        """POST /plans, follow GET /runs/ID to its end (an e-stop ``estop_after_s`` after it started running);
+        a refused plan (the daemon busy or stopped: HTTP 409) is returned with the daemon's answer."""
+        try:
+            answer = _http("POST", "/plans", {"steps": steps}, timeout=60)
+        except urllib.error.HTTPError as exc:
+            return {"verified": False, "http_status": exc.code, "detail": exc.read().decode(errors="replace")[:500],
+                    "daemon_status": _http("GET", "/status")}
         if not answer.get("verified"):
             return {"verified": False, "diagnostics": answer.get("diagnostics")}
         job, t_run = answer["run"], None
@@ -131,6 +140,14 @@ class Daemon:
             if r.get("done") or r.get("state") in ("completed", "stopped", "failed"):
                 return {"verified": True, **r}
             time.sleep(0.02)
+
+    def wait_idle(self, timeout_s: float = 30.0) -> None:
+        """Until GET /status says idle (a reset's recovery runs in the loop, after the answer)."""
+        deadline = time.monotonic() + timeout_s
+        while _http("GET", "/status").get("state") != "idle":
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"the daemon is not idle after {timeout_s} s: {_http('GET', '/status')}")
+            time.sleep(0.05)
 
     def close(self) -> None:
         self.proc.send_signal(signal.SIGTERM)
@@ -205,13 +222,26 @@ def run_one(command: str, seed: int, work: Path) -> dict[str, Any]:
 
 
 def _merge(out: dict[str, Any], ms: list[dict[str, Any]]) -> None:
-    """A run's figures from its parts' metrics: min, sum or max as each one means."""
+    """A run's figures from its parts' metrics: min, sum, max or the percentile of all its ticks."""
+    from famhri_rt.robots.franka_session import pooled_percentile
+
     def vals(k: str) -> list[float]:
         return [float(m[k]) for m in ms if m.get(k) is not None]
     out["success_rate_min"] = min(vals("success_rate_min"), default=None)
     out["missed_states"] = int(sum(vals("missed_states")))
-    for k in ("tick_p50_us", "tick_p99_us", "tick_max_us", "tracking_max_mm"):
+    for k in ("tick_max_us", "tracking_max_mm"):
         out[k] = max(vals(k), default=None)
+    out["tick_histogram_us"] = _pooled([m.get("tick_histogram_us") or {} for m in ms])
+    out["tick_p50_us"] = pooled_percentile([out["tick_histogram_us"]], 50)
+    out["tick_p99_us"] = pooled_percentile([out["tick_histogram_us"]], 99)
+
+
+def _pooled(histograms: list[dict[str, int]]) -> dict[str, int]:
+    merged: dict[str, int] = {}
+    for h in histograms:
+        for v, c in h.items():
+            merged[v] = merged.get(v, 0) + c
+    return merged
 
 
 def estops(n: int, work: Path, rng: random.Random) -> dict[str, Any]:
@@ -250,6 +280,7 @@ def estops(n: int, work: Path, rng: random.Random) -> dict[str, Any]:
                              "stop_violations": len(r.get("stop_violations", [])),
                              "reflexes": sum(f["code"] == "FLT526" for f in faults)})
                 _http("POST", "/reset")  # an e-stop (or a reflex) leaves the daemon stopped
+                daemon.wait_idle()
         finally:
             daemon.close()
         lost = sim.lost_commands().lost_cycles
@@ -261,6 +292,7 @@ def estops(n: int, work: Path, rng: random.Random) -> dict[str, Any]:
 
 def main(argv: list[str] | None = None) -> int:
     from famhri_rt.appendix import COMMANDS
+    from famhri_rt.robots.franka_session import pooled_percentile
     from famhri_rt.robots.franka_sim_process import availability
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -292,12 +324,16 @@ def main(argv: list[str] | None = None) -> int:
         return f(xs) if xs else None
     out = {"runs": runs, "completed": sum(r["completed"] for r in runs), "reflexes": sum(r["reflexes"] for r in runs),
            "success_rate_min": agg("success_rate_min", min), "missed_states": agg("missed_states", sum),
-           "sim_lost_commands": agg("sim_lost_commands", sum), "tick_p50_us": agg("tick_p50_us", np.median),
-           "tick_p99_us": agg("tick_p99_us", max), "tick_max_us": agg("tick_max_us", max), "unit_us": unit,
+           "sim_lost_commands": agg("sim_lost_commands", sum),
+           "tick_p50_us": pooled_percentile([r.get("tick_histogram_us") or {} for r in runs], 50),
+           "tick_p99_us": pooled_percentile([r.get("tick_histogram_us") or {} for r in runs], 99),
+           "tick_p99_worst_run_us": agg("tick_p99_us", max), "tick_max_us": agg("tick_max_us", max), "unit_us": unit,
            "tracking_max_mm": agg("tracking_max_mm", max), "steal_s": agg("steal_s", sum),
            "loadavg": load_average(), "estops": stops, "work": str(work)}
     out["tick_p50_units"] = out["tick_p50_us"] / unit if unit and out["tick_p50_us"] is not None else None
     out["tick_p99_units"] = out["tick_p99_us"] / unit if unit and out["tick_p99_us"] is not None else None
+    worst = out["tick_p99_worst_run_us"]
+    out["tick_p99_worst_run_units"] = worst / unit if unit and worst is not None else None
     if args.json:
         print(json.dumps(out, default=float))
     else:

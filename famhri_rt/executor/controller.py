@@ -134,9 +134,9 @@ class Controller:
 
     @property
     def state(self) -> JointCommandState:
-        """The last commanded joint state (the last tick taken; a prepared one is taken back first)."""
-        self.discard()
-        return self.filter.state
+        """The last commanded joint state: the last tick taken (not a prepared one)."""
+        p = self._prepared
+        return self.filter.state if p is None else p.snapshot[0]
 
     @property
     def q_nom(self) -> np.ndarray:
@@ -170,7 +170,8 @@ class Controller:
         would compute; :meth:`tick` then returns it at once. Until then everything it changed that the next
         tick depends on (the jerk filter's state, the joint monitor's history) is kept, so :meth:`discard`
         can take it back; the reference has then advanced by one period if it was moving
-        (:meth:`catch_up` accounts for that)."""
+        (:meth:`catch_up` accounts for that; the executor prepares nothing when a move ends, so a discard
+        before a new target finds the reference at rest)."""
         self.discard()
         f = self.filter
         snapshot = (f.state, f.active, f.result, self.monitor.history(), not self.reference.finished)

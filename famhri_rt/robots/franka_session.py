@@ -203,6 +203,27 @@ def cycle_figures(log: TickLog) -> dict[str, Any]:
             "missed_states": int(round(float(np.maximum(period_ms - 1.0, 0.0).sum()))) if len(period_ms) else 0}
 
 
+def tick_histogram(compute_us: np.ndarray) -> dict[str, int]:
+    """The tick times as ``{whole microseconds: count}`` (only the occupied bins), so that figures over many
+    runs are percentiles of all their ticks (:func:`pooled_percentile`), not of per-run figures."""
+    values, counts = np.unique(np.floor(np.asarray(compute_us)).astype(int), return_counts=True)
+    return {str(int(v)): int(c) for v, c in zip(values, counts)}
+
+
+def pooled_percentile(histograms: list[dict[str, int]], q: float) -> float | None:
+    """The ``q``-th percentile (us, to the microsecond bin's lower edge) of all ticks of ``histograms``."""
+    merged: dict[int, int] = {}
+    for h in histograms:
+        for v, c in h.items():
+            merged[int(v)] = merged.get(int(v), 0) + int(c)
+    if not merged:
+        return None
+    values = sorted(merged)
+    cum = np.cumsum([merged[v] for v in values])
+    rank = q / 100.0 * (cum[-1] - 1)
+    return float(values[int(np.searchsorted(cum, rank + 1))])
+
+
 def franka_metrics(log: TickLog, unit_us: float | None = None) -> dict[str, Any]:
     """The Franka figures of a cycle log (see the module docstring); ``None`` where there were no cycles."""
     compute = np.asarray(log.compute) * 1e6
@@ -211,6 +232,7 @@ def franka_metrics(log: TickLog, unit_us: float | None = None) -> dict[str, Any]
         "tick_p50_us": float(np.median(compute)) if len(compute) else None,
         "tick_p99_us": float(np.percentile(compute, 99)) if len(compute) else None,
         "tick_max_us": float(compute.max()) if len(compute) else None,
+        "tick_histogram_us": tick_histogram(compute),
         "unit_us": unit_us,
         "tracking_max_mm": tracking_max_mm(log),
     }
