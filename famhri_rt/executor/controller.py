@@ -189,9 +189,11 @@ class Controller:
         return moved
 
     def tick(self, k: int) -> TickOutput:
-        """The command of tick ``k``: the prepared one (:meth:`prepare`) when it is for ``k``, else computed."""
-        p = self._prepared
-        if p is not None and p.k == k:
+        """The command of tick ``k``: the prepared one (:meth:`prepare`) when it is for ``k``, else computed.
+        A tick for which a fault was injected after it was prepared (the campaign's hooks schedule theirs
+        for the next tick, which on the Franka is already prepared) is computed again, with the fault."""
+        p, inj = self._prepared, self.inject
+        if p is not None and p.k == k and k not in inj.qp_fail_ticks and k not in inj.non_finite_ticks:
             self._prepared = None
             return p.output
         self.discard()

@@ -14,10 +14,14 @@ from famhri_rt.motion.brake import brake_time_bound
 from famhri_rt.safety.limits import FR3, FR3_ARM
 
 #: At rest (one tick scripted to 1.5 ms must still be reported on the robot-paced loop), and in the approach
-#: (20 scripted misses while the arm moves: FLT509, then a real brake on the robot), and the external stop.
+#: (20 scripted misses while the arm moves: FLT509, then a real brake on the robot), the external stop, and
+#: the controller's own faults in motion (scheduled by a hook for the next tick, which on the Franka is already
+#: prepared in the slack time: it must be computed again, with the fault).
 CASES = [Case("single_overrun", "rest", "lift_and_turn", 1, 0),
          Case("consecutive_misses", "approach", "lift_and_turn", 1, 1),
-         Case("request_stop", "rest", "lift_and_turn", 1, 0)]
+         Case("request_stop", "rest", "lift_and_turn", 1, 0),
+         Case("qp_failure", "approach", "lift_and_turn", 1, 1),
+         Case("non_finite", "approach", "lift_and_turn", 1, 1)]
 
 
 @pytest.fixture(scope="module")
