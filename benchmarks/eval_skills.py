@@ -10,7 +10,10 @@ unplanned contact), every effect holds and the RMS tracking error is under
 
     python benchmarks/eval_skills.py [--seeds 20] [--jobs 2] [--commands pick swap] [--json]
 
-Progress goes to stderr; the table (or JSON) to stdout.
+Progress goes to stderr; the table (or JSON) to stdout. The JSON lists, per
+command, every trial that did not succeed (``failures``): the verifier's refusal
+codes, each fault with its tick and the plan step and segment where the run
+stopped, and the effects that did not hold.
 """
 
 from __future__ import annotations
@@ -31,6 +34,15 @@ from famhri_rt.campaign import Trial, run_trial  # noqa: E402
 
 def _one(job: tuple[str, int]) -> Trial:
     return run_trial(*job)
+
+
+def _failure(t: Trial) -> dict:
+    """Why one trial failed: the verifier's refusal codes, the faults (code, tick, step and segment of the
+    stop), the effects that did not hold, the tracking RMS."""
+    return {"seed": t.seed, "refused": [d.split()[0] for d in t.diagnostics] if not t.verified else [],
+            "faults": [{k: f[k] for k in ("code", "tick", "step", "segment", "values") if k in f} for f in t.faults],
+            "effects_failed": [e for e in t.effects if not e.get("held")],
+            "tracking_rms_mm": t.metrics.get("tracking_rms_mm")}
 
 
 def main() -> int:
@@ -61,6 +73,7 @@ def main() -> int:
             "faults": dict(Counter(str(f["code"]) for t in ts for f in t.faults)),
             "not_verified": sum(not t.verified for t in ts),
             "failed_seeds": [t.seed for t in ts if not t.success],
+            "failures": [_failure(t) for t in ts if not t.success],
         }
     if args.json:
         print(json.dumps(rows))

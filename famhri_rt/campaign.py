@@ -64,6 +64,9 @@ def run_trial(command: str, seed: int, config: ExecutorConfig | None = None) -> 
     run = executor.run(result.plan)
     trial.completed = run.completed
     trial.faults = [f.to_json() for f in run.faults]
+    seg = executor.segment
+    if trial.faults and seg is not None:  # where the run stopped: the plan's step and the segment
+        trial.faults[0]["step"], trial.faults[0]["segment"] = int(seg.step), seg.name
     if executor.unplanned_contact and trial.faults:
         trial.faults[-1]["contact"] = list(executor.unplanned_contact)
     trial.effects = [v.to_json() for v in judge.judge(intended_effects(result.plan, scene, cfg.skills.geometry),
