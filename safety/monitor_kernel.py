@@ -68,7 +68,7 @@ class MonitorKernel:
         self.fn = monitor_function(float(dt), tuple(map(float, centre)),
                                    tuple(tuple(map(float, row)) for row in bound), env)
         self.x, self.out = np.zeros(4 * n + 1), np.zeros(n + 1)
-        self._eval = bind(self.fn, self.x, self.out)
+        self._buf, self._eval = bind(self.fn, [self.x], [self.out])
 
     def __call__(self) -> bool:
         """Evaluate; True when the command passes every bound (then ``out[:n]`` is its ``ddq``)."""

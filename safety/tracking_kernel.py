@@ -44,7 +44,7 @@ class TrackingKernel:
         self.n = n
         self.x, self.out = np.zeros(3 * n), np.zeros(n + 2)
         self.q_c, self.q_m, self.f = self.x[:n], self.x[n:2 * n], self.x[2 * n:]
-        self._eval = bind(tracking_function(n, float(alpha)), self.x, self.out)
+        self._buf, self._eval = bind(tracking_function(n, float(alpha)), [self.x], [self.out])
 
     def __call__(self) -> tuple[float, float]:
         """Update ``f``; returns ``(err, sum)`` (rad)."""

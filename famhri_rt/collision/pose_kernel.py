@@ -25,7 +25,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from famhri_rt.ik.compiled import compiled
+from famhri_rt.ik.compiled import bind, compiled
 
 
 def build_pose_function(P0: np.ndarray, joint: np.ndarray, sign: np.ndarray, ey: np.ndarray,
@@ -62,11 +62,7 @@ class PoseKernel:
         if not all(np.shares_memory(f, a) for f, a in zip(flats[2:4], (prev_ends, points))):
             raise ValueError("the pose kernel needs C-contiguous buffers")
         self._keep = flats
-        self._buf, self._eval = self.fn.buffer()
-        for i, arr in enumerate(flats[:3]):
-            self._buf.set_arg(i, memoryview(arr))
-        for i, arr in enumerate(flats[3:]):
-            self._buf.set_res(i, memoryview(arr))
+        self._buf, self._eval = bind(self.fn, flats[:3], flats[3:])
 
     def __call__(self, width: float) -> None:
         """Pose every capsule at opening ``width`` (m) and write the motions."""

@@ -26,7 +26,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from famhri_rt.ik.compiled import compiled
+from famhri_rt.ik.compiled import bind, compiled
 from famhri_rt.ik.dampers import DamperRows
 
 _N = 7
@@ -71,17 +71,15 @@ class RowKernel:
         m = out.capacity
         self.m, self.out = m, out
         self.fn = compiled(build_row_function(m))
-        self._buf, self._eval = self.fn.buffer()
         self.j_robot, self.j_other = np.zeros(m), np.zeros(m)
         self._count, self._ok = np.zeros(1), np.zeros(1)
         self._keep = [J_w.ravel(order="F"), self.j_robot, self.j_other, self._count, out.rate.reshape(-1),
                       out.distance, self._ok]
         if not np.shares_memory(self._keep[0], J_w) or not np.shares_memory(self._keep[4], out.rate):
             raise ValueError("the row kernel needs arrays it can read and write in place")
-        for i, arr in ((0, self._keep[0]), (4, self.j_robot), (5, self.j_other), (6, self._count)):
-            self._buf.set_arg(i, memoryview(arr))
-        for i, arr in ((0, self._keep[4]), (1, out.distance), (2, self._ok)):
-            self._buf.set_res(i, memoryview(arr))
+        # the witness inputs (1-3) are bound later (:meth:`bind`)
+        self._buf, self._eval = bind(self.fn, {0: self._keep[0], 4: self.j_robot, 5: self.j_other, 6: self._count},
+                                     [self._keep[4], out.distance, self._ok])
         self.bound_to: np.ndarray | None = None
         self._witness_views: list[np.ndarray] = []
 

@@ -25,8 +25,9 @@ import os
 import shlex
 import subprocess
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -63,15 +64,15 @@ def compiled(fn: ca.Function) -> ca.Function:
         return fn
 
 
-def bind(fn: ca.Function, x: np.ndarray, out: np.ndarray) -> Callable[[], None]:
-    """``fn``'s evaluation reading its one input from ``x`` and writing its one output into ``out``, in
-    place (float64 arrays of the function's sizes): the returned call allocates nothing."""
+def bind(fn: ca.Function, inputs: Sequence[np.ndarray] | Mapping[int, np.ndarray],
+         outputs: Sequence[np.ndarray] | Mapping[int, np.ndarray]) -> tuple[Any, Callable[[], None]]:
+    """``fn``'s evaluation buffer reading its inputs from ``inputs`` and writing its outputs into ``outputs``,
+    in place (float64 arrays of the function's sizes; a mapping binds only the indices it names, the rest
+    later through the buffer's ``set_arg``/``set_res``): ``(buffer, evaluate)``. The buffer holds raw
+    pointers: the caller keeps it and the arrays alive as long as it evaluates."""
     buf, evaluate = fn.buffer()
-    buf.set_arg(0, memoryview(x))
-    buf.set_res(0, memoryview(out))
-
-    def call() -> None:
-        evaluate()
-
-    call.buffer = buf  # type: ignore[attr-defined]  # the buffer must live as long as the call
-    return call
+    for i, arr in (inputs.items() if isinstance(inputs, Mapping) else enumerate(inputs)):
+        buf.set_arg(i, memoryview(arr))
+    for i, arr in (outputs.items() if isinstance(outputs, Mapping) else enumerate(outputs)):
+        buf.set_res(i, memoryview(arr))
+    return buf, evaluate

@@ -24,7 +24,7 @@ import casadi as ca
 import numpy as np
 
 from famhri_rt.ik.active_set import damper_active_set
-from famhri_rt.ik.compiled import compiled
+from famhri_rt.ik.compiled import bind, compiled
 
 _N = 7
 ROW_ITERATIONS = 3
@@ -62,11 +62,7 @@ class RowQPKernel:
         for i, arr in enumerate([*inputs, self.rho]):
             if arr.ndim != 1 or arr.size != self.fn.nnz_in(i) or arr.dtype != np.float64:
                 raise ValueError(f"row QP input {i}: {arr.size} float64 expected {self.fn.nnz_in(i)}")
-        self._buf, self._eval = self.fn.buffer()
-        for i, arr in enumerate([*inputs, self.rho]):
-            self._buf.set_arg(i, memoryview(arr))
-        self._buf.set_res(0, memoryview(self.x))
-        self._buf.set_res(1, memoryview(self.info))
+        self._buf, self._eval = bind(self.fn, [*inputs, self.rho], [self.x, self.info])
 
     def __call__(self) -> tuple[bool, float]:
         """Evaluate: ``(ok, s)``; when ``ok``, :attr:`x` is the QP's solution and ``s`` its slack (m/s)."""

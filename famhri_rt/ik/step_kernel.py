@@ -71,6 +71,7 @@ import casadi as ca
 import numpy as np
 
 from famhri_rt.ik.bounds import JointVelocityBounds
+from famhri_rt.ik.compiled import bind
 from famhri_rt.ik.active_set import box_active_set, cholesky_solve
 from famhri_rt.ik.config import DiffIKConfig
 
@@ -238,11 +239,7 @@ class StepKernel:
                              + [fn.nnz_out(i) for i in range(fn.n_out())]):
             if arr.dtype != np.float64 or arr.size != size:
                 raise ValueError(f"kernel array of {arr.size} float64 expected {size}")
-        self._buf, self._eval = fn.buffer()
-        for i, arr in enumerate(self._args):
-            self._buf.set_arg(i, memoryview(arr))
-        for i, arr in enumerate(self._res):
-            self._buf.set_res(i, memoryview(arr))
+        self._buf, self._eval = bind(fn, self._args, self._res)
 
     def __call__(self) -> None:
         """Evaluate once: reads the inputs, writes the outputs."""

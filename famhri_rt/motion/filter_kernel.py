@@ -28,7 +28,7 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from famhri_rt.ik.compiled import compiled
+from famhri_rt.ik.compiled import bind, compiled
 
 
 @lru_cache(maxsize=8)
@@ -59,9 +59,7 @@ class FilterKernel:
         self.fn = filter_function(float(dt), tuple(map(float, dq_max)), tuple(map(float, ddq_max)),
                                   tuple(map(float, dddq_max)))
         self.x, self.out = np.zeros(4 * self.n), np.zeros(3 * self.n + 1)
-        self._buf, self._eval = self.fn.buffer()
-        self._buf.set_arg(0, memoryview(self.x))
-        self._buf.set_res(0, memoryview(self.out))
+        self._buf, self._eval = bind(self.fn, [self.x], [self.out])
 
     def __call__(self) -> bool:
         """Evaluate; True when the target passes through (then ``out[:3 n]`` is the new state)."""
