@@ -223,7 +223,7 @@ def run_one(command: str, seed: int, work: Path) -> dict[str, Any]:
 
 def _merge(out: dict[str, Any], ms: list[dict[str, Any]]) -> None:
     """A run's figures from its parts' metrics: min, sum, max or the percentile of all its ticks."""
-    from famhri_rt.robots.franka_session import pooled_percentile
+    from famhri_rt.robots.franka_session import merged_histogram, pooled_percentile
 
     def vals(k: str) -> list[float]:
         return [float(m[k]) for m in ms if m.get(k) is not None]
@@ -231,17 +231,9 @@ def _merge(out: dict[str, Any], ms: list[dict[str, Any]]) -> None:
     out["missed_states"] = int(sum(vals("missed_states")))
     for k in ("tick_max_us", "tracking_max_mm"):
         out[k] = max(vals(k), default=None)
-    out["tick_histogram_us"] = _pooled([m.get("tick_histogram_us") or {} for m in ms])
+    out["tick_histogram_us"] = merged_histogram([m.get("tick_histogram_us") or {} for m in ms])
     out["tick_p50_us"] = pooled_percentile([out["tick_histogram_us"]], 50)
     out["tick_p99_us"] = pooled_percentile([out["tick_histogram_us"]], 99)
-
-
-def _pooled(histograms: list[dict[str, int]]) -> dict[str, int]:
-    merged: dict[str, int] = {}
-    for h in histograms:
-        for v, c in h.items():
-            merged[v] = merged.get(v, 0) + c
-    return merged
 
 
 def estops(n: int, work: Path, rng: random.Random) -> dict[str, Any]:

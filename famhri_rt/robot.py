@@ -13,7 +13,6 @@ distance between the fingers, 0-0.08 m), gripper force N, time s.
 from __future__ import annotations
 
 from collections.abc import Callable
-
 from dataclasses import dataclass, field
 from typing import Protocol, runtime_checkable
 

@@ -107,11 +107,6 @@ class VelocityEnvelope:
         ramp = np.sqrt(np.maximum(0.0, 2.0 * self.decel * (q - lim.q_min)))
         return np.maximum(-lim.dq_max, np.minimum(0.0, self.offset - ramp))
 
-    def free_gap(self, dq_max: np.ndarray) -> np.ndarray:
-        """Distance (rad) from a limit beyond which the bound is ``dq_max`` itself: ``(dq_max + offset)^2 /
-        (2 decel)``."""
-        return (dq_max + self.offset) ** 2 / (2.0 * self.decel)
-
 
 #: The FR3's position-based velocity limits (``velocity_offset``, ``deceleration_limit`` of its URDF's
 #: ``position_based_velocity_limits``, the numbers libfranka's rate limiting uses).

@@ -78,11 +78,17 @@ class TickOutput:
 
 @dataclass(frozen=True)
 class _Prepared:
-    """A tick computed ahead (:meth:`Controller.prepare`): its index, output, and what it changed."""
+    """A tick computed ahead (:meth:`Controller.prepare`): its index and output, and what it changed as it
+    was before: the jerk filter's state, activity and result, the joint monitor's history, and whether the
+    reference was moving (then it stepped)."""
 
     k: int
     output: TickOutput
-    snapshot: tuple
+    state: JointCommandState
+    active: bool
+    result: object
+    history: tuple
+    moved: bool
 
 
 class Controller:
@@ -136,7 +142,7 @@ class Controller:
     def state(self) -> JointCommandState:
         """The last commanded joint state: the last tick taken (not a prepared one)."""
         p = self._prepared
-        return self.filter.state if p is None else p.snapshot[0]
+        return self.filter.state if p is None else p.state
 
     @property
     def q_nom(self) -> np.ndarray:
@@ -174,19 +180,18 @@ class Controller:
         before a new target finds the reference at rest)."""
         self.discard()
         f = self.filter
-        snapshot = (f.state, f.active, f.result, self.monitor.history(), not self.reference.finished)
-        self._prepared = _Prepared(k, self._compute(k), snapshot)
+        state, active, result, history, moved = f.state, f.active, f.result, self.monitor.history(), not self.reference.finished
+        self._prepared = _Prepared(k, self._compute(k), state, active, result, history, moved)
 
     def discard(self) -> bool:
         """Take back a prepared tick (no-op without one); True when its reference step is not taken back."""
         p, self._prepared = self._prepared, None
         if p is None:
             return False
-        state, active, result, history, moved = p.snapshot
         f = self.filter
-        f.state, f.active, f.result = state, active, result
-        self.monitor.restore(history)
-        return moved
+        f.state, f.active, f.result = p.state, p.active, p.result
+        self.monitor.restore(p.history)
+        return p.moved
 
     def tick(self, k: int) -> TickOutput:
         """The command of tick ``k``: the prepared one (:meth:`prepare`) when it is for ``k``, else computed.

@@ -39,8 +39,8 @@ from __future__ import annotations
 import functools
 import os
 import time
-from dataclasses import dataclass, field
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np

@@ -210,12 +210,18 @@ def tick_histogram(compute_us: np.ndarray) -> dict[str, int]:
     return {str(int(v)): int(c) for v, c in zip(values, counts)}
 
 
-def pooled_percentile(histograms: list[dict[str, int]], q: float) -> float | None:
-    """The ``q``-th percentile (us, to the microsecond bin's lower edge) of all ticks of ``histograms``."""
-    merged: dict[int, int] = {}
+def merged_histogram(histograms: list[dict[str, int]]) -> dict[str, int]:
+    """The tick histograms of several logs as one (:func:`tick_histogram`)."""
+    merged: dict[str, int] = {}
     for h in histograms:
         for v, c in h.items():
-            merged[int(v)] = merged.get(int(v), 0) + int(c)
+            merged[v] = merged.get(v, 0) + int(c)
+    return merged
+
+
+def pooled_percentile(histograms: list[dict[str, int]], q: float) -> float | None:
+    """The ``q``-th percentile (us, to the microsecond bin's lower edge) of all ticks of ``histograms``."""
+    merged = {int(v): c for v, c in merged_histogram(histograms).items()}
     if not merged:
         return None
     values = sorted(merged)

@@ -38,14 +38,13 @@ def moved_image_box(camera: Camera | None, box: tuple[float, float, float, float
     scale); None without a camera or a box, or when either centre is behind the camera."""
     if camera is None or box is None:
         return None
-    T = camera.matrix
-    R, t = T[:3, :3], T[:3, 3]
-    c_old, c_new = R.T @ (np.asarray(p_old, float) - t), R.T @ (np.asarray(p_new, float) - t)
-    if c_old[2] <= 1e-9 or c_new[2] <= 1e-9:
+    old, new = camera.project(p_old), camera.project(p_new)
+    if old is None or new is None:
         return None
-    u0, v0 = camera.fx * c_old[0] / c_old[2] + camera.cx, camera.fy * c_old[1] / c_old[2] + camera.cy
-    u1, v1 = camera.fx * c_new[0] / c_new[2] + camera.cx, camera.fy * c_new[1] / c_new[2] + camera.cy
-    k = float(c_old[2] / c_new[2])
+    T = camera.matrix  # depth: the camera-frame z of each centre
+    view = T[:3, 2]
+    k = float(view @ (np.asarray(p_old, float) - T[:3, 3]) / (view @ (np.asarray(p_new, float) - T[:3, 3])))
+    (u0, v0), (u1, v1) = old, new
     x0, y0, x1, y1 = box
     return (float(u1 + k * (x0 - u0)), float(v1 + k * (y0 - v0)), float(u1 + k * (x1 - u0)), float(v1 + k * (y1 - v0)))
 
